@@ -1,0 +1,8 @@
+//! The dweets the runtime carries, one file each, each with its JavaScript beside its Rust port.
+
+use crate::registry::Entry;
+
+pub mod default;
+
+/// The registry's entries, in `dweet list` order.
+pub static ALL: &[Entry] = &[default::ENTRY];

@@ -1,0 +1,250 @@
+//! The canvas `c` and its 2D context `x`, as one value: [`Context`].
+//!
+//! In the browser the bitmap, the element's CSS and the context state all belong to one canvas, and
+//! setting `c.width` or `c.height` resets all of them at once. A Rust port therefore gets one
+//! `&mut Context` and reaches the canvas through it: `c.width=128` is
+//! `x.set_canvas_width(128.0)`, `c.style.filter='invert(1)'` is `x.style_mut().set("filter", "invert(1)")`.
+//!
+//! The context is split by concern:
+//! - [`state`]: the drawing state that `save`/`restore` keep (styles, alpha, composite, lines, transform);
+//! - [`rect`]: `fillRect`, `clearRect`, `strokeRect`, with the fast path for aligned opaque rects;
+//! - [`path`]: the current path (`beginPath` … `fill`/`stroke`);
+//! - [`composite`]: painting a shape with the current paint and composite operation;
+//! - [`image`]: `drawImage` of the canvas onto itself and `getImageData`/`putImageData`;
+//! - [`style`]: the canvas element's CSS (`background`, `filter`), applied only at display time.
+//!
+//! Every method that takes numbers ignores the call when one of them is NaN or infinite, as the
+//! HTML canvas specification says; none of them panics.
+
+pub mod composite;
+pub mod image;
+pub mod path;
+pub mod rect;
+pub mod state;
+pub mod style;
+
+use tiny_skia::{Pixmap, PremultipliedColorU8};
+
+pub use composite::CompositeOp;
+pub use image::ImageData;
+pub use path::FillRule;
+pub use state::{DrawState, LineCap, LineJoin, Paint};
+pub use style::{CanvasStyle, Filter};
+
+/// The canvas size the site starts with, and restores on restart.
+pub const DEFAULT_WIDTH: u32 = 1920;
+/// See [`DEFAULT_WIDTH`].
+pub const DEFAULT_HEIGHT: u32 = 1080;
+
+/// The largest canvas area, in pixels, that gets a bitmap (Chrome's limit is 2^28).
+///
+/// A larger canvas keeps its size but has no bitmap: drawing on it does nothing, as in a browser
+/// that failed to allocate it.
+pub const MAX_AREA: u64 = 1 << 28;
+
+/// The largest width or height a canvas may have (Chrome's limit).
+pub const MAX_SIDE: u32 = 32767;
+
+/// The canvas `c` and its 2D context `x`.
+///
+/// # Guarantees
+/// - `pixmap()` is `Some` exactly when the canvas is non-empty and within [`MAX_AREA`], and then
+///   its size is `canvas_width() x canvas_height()`.
+/// - Every pixel is valid premultiplied RGBA, whatever calls were made.
+#[derive(Debug, Clone)]
+pub struct Context {
+    width: u32,
+    height: u32,
+    pixmap: Option<Pixmap>,
+    pub(crate) state: DrawState,
+    pub(crate) stack: Vec<DrawState>,
+    pub(crate) path: path::PathState,
+    style: CanvasStyle,
+    frame: u64,
+}
+
+impl Default for Context {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Context {
+    /// A 1920x1080 transparent canvas with a fresh context, as a dweet first sees it.
+    pub fn new() -> Self {
+        Self::with_size(DEFAULT_WIDTH, DEFAULT_HEIGHT)
+    }
+
+    /// A transparent canvas of the given size with a fresh context.
+    pub fn with_size(width: u32, height: u32) -> Self {
+        let mut x = Context {
+            width: 0,
+            height: 0,
+            pixmap: None,
+            state: DrawState::default(),
+            stack: Vec::new(),
+            path: path::PathState::default(),
+            style: CanvasStyle::default(),
+            frame: 0,
+        };
+        x.resize(width, height);
+        x
+    }
+
+    /// The canvas width, `c.width`.
+    pub fn canvas_width(&self) -> u32 {
+        self.width
+    }
+
+    /// The canvas height, `c.height`.
+    pub fn canvas_height(&self) -> u32 {
+        self.height
+    }
+
+    /// `c.width = v`: resizes, clears to transparent and resets the context state, even when
+    /// `v` is the current width.
+    ///
+    /// `v` goes through the IDL `unsigned long` conversion: ToUint32, and a value past 2^31-1
+    /// (a negative number, say) sets the HTML default of 300. Widths past [`MAX_SIDE`] are
+    /// clamped to it.
+    pub fn set_canvas_width(&mut self, v: f64) {
+        let w = idl_dimension(v, 300);
+        self.resize(w, self.height);
+    }
+
+    /// `c.height = v`: as [`set_canvas_width`](Self::set_canvas_width), with the default 150.
+    pub fn set_canvas_height(&mut self, v: f64) {
+        let h = idl_dimension(v, 150);
+        self.resize(self.width, h);
+    }
+
+    /// Sets both sizes at once with one reset (the site's restart runs both assignments).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.width = width.min(MAX_SIDE);
+        self.height = height.min(MAX_SIDE);
+        let area = self.width as u64 * self.height as u64;
+        self.pixmap = if area == 0 || area > MAX_AREA {
+            None
+        } else {
+            Pixmap::new(self.width, self.height)
+        };
+        self.state = DrawState::default();
+        self.stack.clear();
+        self.path = path::PathState::default();
+    }
+
+    /// The canvas's CSS (`c.style`).
+    pub fn style(&self) -> &CanvasStyle {
+        &self.style
+    }
+
+    /// The canvas's CSS, to change (`c.style.filter = ...`).
+    pub fn style_mut(&mut self) -> &mut CanvasStyle {
+        &mut self.style
+    }
+
+    /// `c.style = 'filter:invert(1'`: replaces the whole inline style with a CSS declaration list.
+    pub fn set_style(&mut self, css: &str) {
+        self.style = CanvasStyle::parse(css);
+    }
+
+    /// The global `frame` as the dweet sees it: n+1 during call n. Set by the runner.
+    pub fn frame(&self) -> u64 {
+        self.frame
+    }
+
+    /// Sets the global `frame` (the runner does this before each call).
+    pub fn set_frame(&mut self, frame: u64) {
+        self.frame = frame;
+    }
+
+    /// The bitmap, or `None` for an empty or unallocatable canvas.
+    pub fn pixmap(&self) -> Option<&Pixmap> {
+        self.pixmap.as_ref()
+    }
+
+    /// The bitmap, to draw into directly. Keep pixels premultiplied (each channel at most alpha).
+    pub fn pixmap_mut(&mut self) -> Option<&mut Pixmap> {
+        self.pixmap.as_mut()
+    }
+
+    /// The pixels, row-major and premultiplied; empty for an empty canvas.
+    pub fn pixels_mut(&mut self) -> &mut [PremultipliedColorU8] {
+        match self.pixmap.as_mut() {
+            Some(p) => p.pixels_mut(),
+            None => &mut [],
+        }
+    }
+
+    /// The current drawing state (what `save` would push).
+    pub fn state(&self) -> &DrawState {
+        &self.state
+    }
+
+    /// `x.save()`: pushes the drawing state. The stack is capped at 1024 entries, as in Chrome;
+    /// further saves are ignored (and their restores then pop nothing).
+    pub fn save(&mut self) {
+        if self.stack.len() < 1024 {
+            self.stack.push(self.state.clone());
+        }
+    }
+
+    /// `x.restore()`: pops the drawing state; does nothing on an empty stack.
+    pub fn restore(&mut self) {
+        if let Some(s) = self.stack.pop() {
+            self.state = s;
+        }
+    }
+}
+
+/// The HTML `unsigned long` reflection of a canvas dimension.
+fn idl_dimension(v: f64, default: u32) -> u32 {
+    let u = crate::color::to_uint32(v);
+    if u > i32::MAX as u32 {
+        default
+    } else {
+        u
+    }
+}
+
+/// True when every argument is finite: the canvas's rule for number arguments.
+pub(crate) fn finite(vs: &[f64]) -> bool {
+    vs.iter().all(|v| v.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn width_assignment_resets() {
+        let mut x = Context::new();
+        x.set_fill_style("red");
+        x.fill_rect(0.0, 0.0, 10.0, 10.0);
+        x.translate(5.0, 5.0);
+        x.save();
+        x.set_canvas_width(1920.0);
+        assert_eq!(x.canvas_width(), 1920);
+        assert_eq!(x.state().fill, DrawState::default().fill);
+        assert!(x.stack.is_empty());
+        assert!(x.pixmap().unwrap().pixels().iter().all(|p| p.alpha() == 0));
+    }
+
+    #[test]
+    fn idioms_of_small_canvases() {
+        let mut x = Context::new();
+        // c.width&=i=8320
+        x.set_canvas_width((1920 & 8320) as f64);
+        assert_eq!((x.canvas_width(), x.canvas_height()), (128, 1080));
+        x.set_canvas_width(-1.0);
+        assert_eq!(x.canvas_width(), 300);
+        x.set_canvas_width(0.0);
+        assert!(x.pixmap().is_none());
+        x.fill_rect(0.0, 0.0, 5.0, 5.0); // no-op, no panic
+        x.set_canvas_height(7.9);
+        assert_eq!(x.canvas_height(), 7);
+        x.resize(40000, 40000);
+        assert_eq!(x.canvas_width(), MAX_SIDE);
+        assert!(x.pixmap().is_none());
+    }
+}

@@ -1,0 +1,152 @@
+//! The current path: `beginPath`, `moveTo`, `lineTo`, `closePath`, `rect`, `arc`, `ellipse`,
+//! then `fill` and `stroke`.
+//!
+//! Points are mapped by the transform current when they are added, as the canvas spec says, so
+//! the path is kept in canvas (device) coordinates. `fill` draws it as it is. `stroke` maps it
+//! back through the inverse of the current transform and strokes it under that transform, so
+//! the line width scales with it.
+
+use super::composite::Shape;
+use super::state::{DrawState, LineCap, LineJoin};
+use super::{finite, Context};
+use tiny_skia::{PathBuilder, Stroke, Transform};
+
+/// The fill rule of `fill()`: `"nonzero"` (default) or `"evenodd"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FillRule {
+    /// `nonzero`. Default.
+    #[default]
+    NonZero,
+    /// `evenodd`.
+    EvenOdd,
+}
+
+impl FillRule {
+    fn to_skia(self) -> tiny_skia::FillRule {
+        match self {
+            FillRule::NonZero => tiny_skia::FillRule::Winding,
+            FillRule::EvenOdd => tiny_skia::FillRule::EvenOdd,
+        }
+    }
+}
+
+/// The current path, in canvas coordinates.
+#[derive(Debug, Clone, Default)]
+pub struct PathState {
+    pub(crate) builder: PathBuilder,
+    /// The last point, for `lineTo`-from-current semantics; `None` on an empty subpath list.
+    pub(crate) current: Option<(f64, f64)>,
+    /// Where the current subpath started (for `closePath`).
+    pub(crate) start: Option<(f64, f64)>,
+}
+
+impl DrawState {
+    /// The line style as a tiny-skia stroke.
+    pub fn to_stroke(&self) -> Stroke {
+        Stroke {
+            width: self.line_width as f32,
+            miter_limit: self.miter_limit as f32,
+            line_cap: match self.line_cap {
+                LineCap::Butt => tiny_skia::LineCap::Butt,
+                LineCap::Round => tiny_skia::LineCap::Round,
+                LineCap::Square => tiny_skia::LineCap::Square,
+            },
+            line_join: match self.line_join {
+                LineJoin::Miter => tiny_skia::LineJoin::Miter,
+                LineJoin::Round => tiny_skia::LineJoin::Round,
+                LineJoin::Bevel => tiny_skia::LineJoin::Bevel,
+            },
+            dash: None,
+        }
+    }
+}
+
+impl Context {
+    /// `x.beginPath()`: empties the current path.
+    pub fn begin_path(&mut self) {
+        self.path = PathState::default();
+    }
+
+    /// `x.moveTo(x, y)`: starts a new subpath.
+    pub fn move_to(&mut self, x: f64, y: f64) {
+        if !finite(&[x, y]) {
+            return;
+        }
+        let (dx, dy) = self.state.transform.apply(x, y);
+        self.path.builder.move_to(dx as f32, dy as f32);
+        self.path.current = Some((dx, dy));
+        self.path.start = Some((dx, dy));
+    }
+
+    /// `x.lineTo(x, y)`: a line from the current point; on an empty path, a `moveTo`.
+    pub fn line_to(&mut self, x: f64, y: f64) {
+        if !finite(&[x, y]) {
+            return;
+        }
+        if self.path.current.is_none() {
+            return self.move_to(x, y);
+        }
+        let (dx, dy) = self.state.transform.apply(x, y);
+        self.path.builder.line_to(dx as f32, dy as f32);
+        self.path.current = Some((dx, dy));
+    }
+
+    /// `x.closePath()`: closes the current subpath; the next point starts from its start.
+    pub fn close_path(&mut self) {
+        if self.path.current.is_some() {
+            self.path.builder.close();
+            self.path.current = self.path.start;
+        }
+    }
+
+    /// `x.rect(x, y, w, h)`: adds a closed rectangle subpath.
+    pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
+        if !finite(&[x, y, w, h]) {
+            return;
+        }
+        self.move_to(x, y);
+        self.line_to(x + w, y);
+        self.line_to(x + w, y + h);
+        self.line_to(x, y + h);
+        self.close_path();
+        self.move_to(x, y);
+    }
+
+    /// `x.fill()` with the non-zero rule.
+    pub fn fill(&mut self) {
+        self.fill_with(FillRule::NonZero);
+    }
+
+    /// `x.fill(rule)`.
+    pub fn fill_with(&mut self, rule: FillRule) {
+        let Some(path) = self.path.builder.clone().finish() else {
+            return;
+        };
+        let color = self.state.fill.color();
+        self.paint_shape(
+            &path,
+            Shape::Fill(rule.to_skia()),
+            color,
+            Transform::identity(),
+        );
+    }
+
+    /// `x.stroke()` with the current line style, under the current transform.
+    pub fn stroke(&mut self) {
+        let ts = self.state.transform;
+        if !ts.is_invertible() {
+            return;
+        }
+        let Some(path) = self.path.builder.clone().finish() else {
+            return;
+        };
+        let ts = ts.to_skia();
+        let Some(inv) = ts.invert() else { return };
+        let Some(local) = path.transform(inv) else {
+            return;
+        };
+        let stroke = self.state.to_stroke();
+        let color = self.state.stroke.color();
+        self.paint_shape(&local, Shape::Stroke(&stroke), color, ts);
+    }
+}

@@ -1,0 +1,193 @@
+//! `fillRect`, `clearRect` and `strokeRect`.
+//!
+//! `fillRect` has a fast path: when the rectangle lands on whole pixels (integer coordinates under
+//! an integer translation), the colour is opaque, `globalAlpha` is 1 and the operation is
+//! `source-over` or `copy` within the rectangle, every covered pixel simply becomes the colour, so
+//! it is written straight into the pixel buffer. Its result is bit-identical to the general path
+//! (tested), and it is measured in `benches/fill_rect.rs`.
+
+use super::composite::Shape;
+use super::{finite, CompositeOp, Context};
+use tiny_skia::{FillRule, PathBuilder, Rect, Stroke};
+
+impl Context {
+    /// `x.fillRect(x, y, w, h)`. Negative sizes extend left/up; zero or non-finite arguments draw nothing.
+    pub fn fill_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
+        if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
+            return;
+        }
+        if self.fill_rect_fast(x, y, w, h) {
+            return;
+        }
+        self.fill_rect_general(x, y, w, h);
+    }
+
+    /// `fillRect` through the general path only (tiny-skia's rasteriser), for tests and benches.
+    pub fn fill_rect_general(&mut self, x: f64, y: f64, w: f64, h: f64) {
+        if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
+            return;
+        }
+        let Some(path) = rect_path(x, y, w, h) else {
+            return;
+        };
+        let ts = self.state.transform;
+        if !ts.is_invertible() {
+            return;
+        }
+        let color = self.state.fill.color();
+        self.paint_shape(&path, Shape::Fill(FillRule::Winding), color, ts.to_skia());
+    }
+
+    /// The fast path; returns false when it does not apply.
+    fn fill_rect_fast(&mut self, x: f64, y: f64, w: f64, h: f64) -> bool {
+        let st = &self.state;
+        let color = st.fill.color();
+        let op_ok =
+            st.composite == CompositeOp::SourceOver && color.a == 255 && st.global_alpha == 1.0;
+        if !op_ok || !st.transform.is_integer_translate() {
+            return false;
+        }
+        let (x0, y0) = (x.min(x + w) + st.transform.e, y.min(y + h) + st.transform.f);
+        let (x1, y1) = (x0 + w.abs(), y0 + h.abs());
+        if x0.fract() != 0.0 || y0.fract() != 0.0 || x1.fract() != 0.0 || y1.fract() != 0.0 {
+            return false;
+        }
+        let (cw, ch) = (self.canvas_width() as f64, self.canvas_height() as f64);
+        let (x0, y0, x1, y1) = (x0.max(0.0), y0.max(0.0), x1.min(cw), y1.min(ch));
+        let Some(p) = self.pixmap.as_mut() else {
+            return true;
+        };
+        if x0 >= x1 || y0 >= y1 {
+            return true;
+        }
+        let px = color.premultiply();
+        let stride = p.width() as usize;
+        let pixels = p.pixels_mut();
+        for row in y0 as usize..y1 as usize {
+            pixels[row * stride + x0 as usize..row * stride + x1 as usize].fill(px);
+        }
+        true
+    }
+
+    /// `x.clearRect(x, y, w, h)`: makes the pixels transparent, under the current transform,
+    /// ignoring `globalAlpha` and the composite operation.
+    pub fn clear_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
+        if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
+            return;
+        }
+        let ts = self.state.transform;
+        if !ts.is_invertible() {
+            return;
+        }
+        let Some(path) = rect_path(x, y, w, h) else {
+            return;
+        };
+        let Some(p) = self.pixmap.as_mut() else {
+            return;
+        };
+        let mut paint = tiny_skia::Paint::default();
+        paint.set_color(tiny_skia::Color::BLACK);
+        paint.blend_mode = tiny_skia::BlendMode::DestinationOut;
+        paint.anti_alias = true;
+        p.fill_path(&path, &paint, FillRule::Winding, ts.to_skia(), None);
+    }
+
+    /// `x.strokeRect(x, y, w, h)` with the current line style. A rect with one zero side
+    /// strokes as a line; with both zero, nothing.
+    pub fn stroke_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
+        if !finite(&[x, y, w, h]) || (w == 0.0 && h == 0.0) {
+            return;
+        }
+        let ts = self.state.transform;
+        if !ts.is_invertible() {
+            return;
+        }
+        let mut pb = PathBuilder::new();
+        pb.move_to(x as f32, y as f32);
+        pb.line_to((x + w) as f32, y as f32);
+        pb.line_to((x + w) as f32, (y + h) as f32);
+        pb.line_to(x as f32, (y + h) as f32);
+        pb.close();
+        let Some(path) = pb.finish() else { return };
+        let stroke: Stroke = self.state.to_stroke();
+        let color = self.state.stroke.color();
+        self.paint_shape(&path, Shape::Stroke(&stroke), color, ts.to_skia());
+    }
+}
+
+/// A rectangle path with its corners normalised (negative sizes allowed).
+fn rect_path(x: f64, y: f64, w: f64, h: f64) -> Option<tiny_skia::Path> {
+    let (l, r) = (x.min(x + w), x.max(x + w));
+    let (t, b) = (y.min(y + h), y.max(y + h));
+    let rect = Rect::from_ltrb(l as f32, t as f32, r as f32, b as f32)?;
+    Some(PathBuilder::from_rect(rect))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn px(x: &Context, i: u32, j: u32) -> [u8; 4] {
+        let p = x.pixmap().unwrap().pixel(i, j).unwrap();
+        [p.red(), p.green(), p.blue(), p.alpha()]
+    }
+
+    #[test]
+    fn fast_path_matches_general_path() {
+        for (x0, y0, w, h) in [
+            (10.0, 20.0, 30.0, 40.0),
+            (50.0, 50.0, -20.0, -10.0),
+            (-5.0, -5.0, 20.0, 20.0),
+            (1900.0, 1070.0, 100.0, 100.0),
+        ] {
+            let mut a = Context::new();
+            let mut b = Context::new();
+            for c in [&mut a, &mut b] {
+                c.set_fill_style("#3a7");
+                c.translate(3.0, 4.0);
+            }
+            a.fill_rect(x0, y0, w, h);
+            b.fill_rect_general(x0, y0, w, h);
+            assert_eq!(
+                a.pixmap().unwrap().data(),
+                b.pixmap().unwrap().data(),
+                "{x0},{y0},{w},{h}"
+            );
+        }
+    }
+
+    #[test]
+    fn fill_rect_exact_pixels() {
+        let mut x = Context::with_size(8, 8);
+        x.set_fill_style("red");
+        x.fill_rect(2.0, 2.0, 3.0, 1.0);
+        assert_eq!(px(&x, 2, 2), [255, 0, 0, 255]);
+        assert_eq!(px(&x, 4, 2), [255, 0, 0, 255]);
+        assert_eq!(px(&x, 5, 2), [0, 0, 0, 0]);
+        assert_eq!(px(&x, 2, 3), [0, 0, 0, 0]);
+        x.clear_rect(3.0, 0.0, 1.0, 8.0);
+        assert_eq!(px(&x, 3, 2), [0, 0, 0, 0]);
+        assert_eq!(px(&x, 2, 2), [255, 0, 0, 255]);
+    }
+
+    #[test]
+    fn fractional_height_gives_partial_coverage() {
+        // The photon dweet's idiom: a 1-pixel rect of height v is a grey level v.
+        let mut x = Context::with_size(4, 4);
+        x.fill_rect(1.0, 1.0, 1.0, 0.5);
+        let a = px(&x, 1, 1)[3];
+        assert!((a as i32 - 128).abs() <= 2, "alpha {a}");
+    }
+
+    #[test]
+    fn non_finite_is_a_no_op() {
+        let mut x = Context::with_size(4, 4);
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            x.fill_rect(v, 0.0, 2.0, 2.0);
+            x.fill_rect(0.0, 0.0, v, 2.0);
+            x.stroke_rect(0.0, v, 2.0, 2.0);
+            x.clear_rect(0.0, 0.0, 2.0, v);
+        }
+        assert!(x.pixmap().unwrap().pixels().iter().all(|p| p.alpha() == 0));
+    }
+}

@@ -1,0 +1,170 @@
+//! The clap definitions of every subcommand and flag. Each flag's first doc paragraph is its
+//! `-h` text; `--help` shows the rest.
+
+use crate::settings::Settings;
+use clap::{Args as ClapArgs, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// A Dwitter runtime: run dweets in a window, or capture their frames headless.
+///
+/// With no command, runs the photon-mapping dweet in a window.
+#[derive(Debug, Parser)]
+#[command(name = "dweet", version, about, long_about)]
+pub struct Args {
+    /// What to do; default: `run photon`.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a dweet in a window at 60 Hz.
+    ///
+    /// Keys: Space pause, Right step (paused), R restart, S screenshot, F/F11 fullscreen,
+    /// ] and [ double/halve the u calls per shown frame, Esc/Q quit.
+    Run(RunArgs),
+    /// Capture frames headless as PNGs.
+    ///
+    /// Example: dweet capture default --frames 0,90,600 --out out
+    Capture(CaptureArgs),
+    /// List the dweets with a one-line description each.
+    List,
+}
+
+/// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
+#[derive(Debug, Clone, Default, ClapArgs)]
+pub struct DweetFlags {
+    /// Photon model: dweet (faithful), cube, ideal.
+    #[arg(long, value_name = "MODEL")]
+    pub model: Option<String>,
+    /// Photons traced per u(t) call in headless runs.
+    #[arg(long, value_name = "N")]
+    pub photons: Option<u64>,
+    /// Scene scale in cells per unit; grows the camera resolution with it.
+    #[arg(long, value_name = "K")]
+    pub scale: Option<u32>,
+    /// Tone-mapping exposure.
+    #[arg(long, value_name = "E")]
+    pub exposure: Option<f64>,
+    /// Tone-mapping gamma.
+    #[arg(long, value_name = "G")]
+    pub gamma: Option<f64>,
+    /// Worker threads for dweets that use them (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+impl DweetFlags {
+    /// The flags as a settings bag for the registry.
+    pub fn settings(&self) -> Settings {
+        let mut s = Settings::new();
+        if let Some(v) = &self.model {
+            s.set("model", v);
+        }
+        if let Some(v) = self.photons {
+            s.set("photons", v);
+        }
+        if let Some(v) = self.scale {
+            s.set("scale", v);
+        }
+        if let Some(v) = self.exposure {
+            s.set("exposure", v);
+        }
+        if let Some(v) = self.gamma {
+            s.set("gamma", v);
+        }
+        if let Some(v) = self.threads {
+            s.set("threads", v);
+        }
+        s
+    }
+}
+
+/// `dweet run`.
+#[derive(Debug, Clone, ClapArgs)]
+pub struct RunArgs {
+    /// The dweet to run (see `dweet list`).
+    #[arg(default_value = crate::registry::DEFAULT_DWEET)]
+    pub name: String,
+    /// Quit after this many shown frames.
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u64>,
+    /// Start paused (Right arrow steps, Space resumes).
+    #[arg(long)]
+    pub paused: bool,
+    /// Settings for the dweet.
+    #[command(flatten)]
+    pub dweet: DweetFlags,
+}
+
+impl RunArgs {
+    /// `dweet run NAME` with every flag at its default.
+    pub fn default_for(name: &str) -> Self {
+        RunArgs {
+            name: name.into(),
+            frames: None,
+            paused: false,
+            dweet: DweetFlags::default(),
+        }
+    }
+}
+
+/// `dweet capture`.
+#[derive(Debug, Clone, ClapArgs)]
+pub struct CaptureArgs {
+    /// The dweet to capture (see `dweet list`).
+    pub name: String,
+    /// Frames to write: numbers and ranges, like 0,90,600 or 0..=120.
+    #[arg(long, value_name = "LIST", default_value = "0")]
+    pub frames: String,
+    /// Directory for NAME-000090.png files (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out: PathBuf,
+    /// Write the canvas bitmap at its own size instead of the site's 1920x1080 view.
+    #[arg(long)]
+    pub raw: bool,
+    /// Settings for the dweet.
+    #[command(flatten)]
+    pub dweet: DweetFlags,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn capture_flags() {
+        let a = Args::try_parse_from([
+            "dweet", "capture", "default", "--frames", "0,90", "--out", "d", "--raw",
+        ])
+        .unwrap();
+        let Some(Command::Capture(c)) = a.command else {
+            panic!("capture expected")
+        };
+        assert_eq!(
+            (c.frames.as_str(), c.raw, c.out),
+            ("0,90", true, PathBuf::from("d"))
+        );
+        assert!(Args::try_parse_from(["dweet", "capture"]).is_err());
+        assert!(Args::try_parse_from(["dweet", "capture", "x", "--bogus"]).is_err());
+    }
+
+    #[test]
+    fn run_flags_and_defaults() {
+        let a = Args::try_parse_from(["dweet"]).unwrap();
+        assert!(a.command.is_none());
+        let a = Args::try_parse_from([
+            "dweet", "run", "--paused", "--frames", "3", "--model", "cube",
+        ])
+        .unwrap();
+        let Some(Command::Run(r)) = a.command else {
+            panic!("run expected")
+        };
+        assert_eq!(r.name, crate::registry::DEFAULT_DWEET);
+        assert!(r.paused);
+        assert_eq!(r.frames, Some(3));
+        assert_eq!(r.dweet.settings().get_str("model"), Some("cube"));
+        assert!(Args::try_parse_from(["dweet", "run", "--frames", "-1"]).is_err());
+    }
+}

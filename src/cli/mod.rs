@@ -1,0 +1,98 @@
+//! The `dweet` command line: a thin layer over the library.
+//!
+//! Arguments are read in two stages, as ripgrep does: [`args`] holds the clap definitions, as
+//! close to the flags as possible; the `run_*` functions here turn them into library calls.
+//! Errors print as `dweet: what went wrong: why` and exit 2; a broken pipe exits 0.
+
+pub mod args;
+
+use crate::registry;
+use anyhow::{Context as _, Result};
+use args::{Args, CaptureArgs, Command, RunArgs};
+use clap::Parser;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Entry point of the `dweet` binary.
+pub fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(args) {
+        Ok(code) => code,
+        Err(err) => {
+            if is_broken_pipe(&err) {
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("dweet: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| {
+        e.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// Runs parsed arguments.
+pub fn run(args: Args) -> Result<ExitCode> {
+    match args.command {
+        None => run_window(RunArgs::default_for(registry::DEFAULT_DWEET)),
+        Some(Command::Run(a)) => run_window(a),
+        Some(Command::Capture(a)) => run_capture(a),
+        Some(Command::List) => run_list(),
+    }
+}
+
+fn run_list() -> Result<ExitCode> {
+    let mut out = std::io::stdout().lock();
+    let w = registry::all()
+        .iter()
+        .map(|e| e.name.len())
+        .max()
+        .unwrap_or(0);
+    for e in registry::all() {
+        writeln!(out, "{:w$}  {}", e.name, e.description)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
+    let frames = crate::capture::parse_frames(&a.frames).context("--frames")?;
+    let settings = a.dweet.settings();
+    let dweet = registry::build(&a.name, &settings)?;
+    let mut runner = crate::Runner::new(dweet);
+    let mut out = std::io::stdout().lock();
+    let mut print_err = None;
+    crate::capture::capture(&mut runner, &a.name, &frames, &a.out, a.raw, |p| {
+        if let Err(e) = writeln!(out, "{}", p.display()) {
+            print_err.get_or_insert(e);
+        }
+    })?;
+    if let Some(e) = print_err {
+        return Err(e.into());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(feature = "window")]
+fn run_window(a: RunArgs) -> Result<ExitCode> {
+    let opts = crate::window::WindowOptions {
+        name: a.name.clone(),
+        settings: a.dweet.settings(),
+        frames: a.frames,
+        paused: a.paused,
+    };
+    crate::window::run(opts)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(not(feature = "window"))]
+fn run_window(a: RunArgs) -> Result<ExitCode> {
+    registry::find(&a.name)?;
+    anyhow::bail!(
+        "this build has no window (built without the `window` feature); capture frames headless instead: dweet capture {} --frames 0,60 --out out",
+        a.name
+    )
+}

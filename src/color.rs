@@ -1,0 +1,539 @@
+//! Colours: dwitter's `R`, JavaScript's number conversions, and CSS colour strings.
+//!
+//! On dwitter.net `R(r,g,b,a)` builds the string `"rgba("+(r|0)+","+(g|0)+","+(b|0)+","+a+")"`.
+//! The browser's CSS parser then clamps the channels and the alpha when the string is assigned to
+//! `fillStyle`, and ignores a string it cannot parse (alpha `NaN`, say), leaving the old style.
+//! This module reproduces both halves: [`R`] returns an [`RColor`] that formats as exactly that
+//! string, and [`parse_css_color`] turns any CSS colour string into the 8-bit [`Color`] that a
+//! canvas stores (Chrome keeps fill colours as 8-bit RGBA, alpha rounded to the nearest 1/255).
+
+use std::fmt;
+
+/// JavaScript's ToInt32 (the `|0` and `~` operators): truncate toward zero, wrap modulo 2^32.
+///
+/// NaN and the infinities become 0.
+pub fn to_int32(v: f64) -> i32 {
+    if !v.is_finite() {
+        return 0;
+    }
+    let t = v.trunc();
+    let m = t.rem_euclid(4294967296.0);
+    (m as u64 as u32) as i32
+}
+
+/// JavaScript's ToUint32 (the `>>>` operator).
+pub fn to_uint32(v: f64) -> u32 {
+    to_int32(v) as u32
+}
+
+/// JavaScript's `Number.prototype.toString()` for an f64: the shortest digits that round-trip,
+/// in plain notation for exponents from -7 to 20, exponential (`1e-7`, `1.5e+300`) outside it.
+pub fn js_number_to_string(v: f64) -> String {
+    if v.is_nan() {
+        return "NaN".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 {
+            "Infinity".into()
+        } else {
+            "-Infinity".into()
+        };
+    }
+    if v == 0.0 {
+        return "0".into(); // -0 prints as 0 too
+    }
+    let sign = if v < 0.0 { "-" } else { "" };
+    // Rust's `{:e}` gives the shortest round-trip digits: "1.2345e-7".
+    let e = format!("{:e}", v.abs());
+    let (mant, exp) = e.split_once('e').expect("{:e} always has an exponent");
+    let exp: i32 = exp.parse().expect("exponent is an integer");
+    let digits: String = mant.chars().filter(|c| *c != '.').collect();
+    let k = digits.len() as i32; // number of significant digits
+    let n = exp + 1; // position of the decimal point relative to the digits
+    let body = if k <= n && n <= 21 {
+        format!("{digits}{}", "0".repeat((n - k) as usize))
+    } else if 0 < n && n <= 21 {
+        format!("{}.{}", &digits[..n as usize], &digits[n as usize..])
+    } else if -6 < n && n <= 0 {
+        format!("0.{}{digits}", "0".repeat((-n) as usize))
+    } else {
+        let e = n - 1;
+        let es = if e >= 0 {
+            format!("+{e}")
+        } else {
+            e.to_string()
+        };
+        if k == 1 {
+            format!("{digits}e{es}")
+        } else {
+            format!("{}.{}e{es}", &digits[..1], &digits[1..])
+        }
+    };
+    format!("{sign}{body}")
+}
+
+/// An 8-bit, non-premultiplied RGBA colour, as a canvas stores a fill or stroke style.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Color {
+    /// Red, 0..=255.
+    pub r: u8,
+    /// Green, 0..=255.
+    pub g: u8,
+    /// Blue, 0..=255.
+    pub b: u8,
+    /// Alpha, 0..=255.
+    pub a: u8,
+}
+
+impl Color {
+    /// Opaque black, the canvas's default fill and stroke style.
+    pub const BLACK: Color = Color {
+        r: 0,
+        g: 0,
+        b: 0,
+        a: 255,
+    };
+    /// Opaque white.
+    pub const WHITE: Color = Color {
+        r: 255,
+        g: 255,
+        b: 255,
+        a: 255,
+    };
+    /// Fully transparent black.
+    pub const TRANSPARENT: Color = Color {
+        r: 0,
+        g: 0,
+        b: 0,
+        a: 0,
+    };
+
+    /// A colour from its four 8-bit channels.
+    pub const fn rgba8(r: u8, g: u8, b: u8, a: u8) -> Self {
+        Color { r, g, b, a }
+    }
+
+    /// The colour as tiny-skia's float colour.
+    pub fn to_skia(self) -> tiny_skia::Color {
+        tiny_skia::Color::from_rgba8(self.r, self.g, self.b, self.a)
+    }
+
+    /// The colour premultiplied by its alpha, rounded as Skia rounds.
+    pub fn premultiply(self) -> tiny_skia::PremultipliedColorU8 {
+        self.to_skia().premultiply().to_color_u8()
+    }
+}
+
+/// The alpha argument of [`R`]: a number, or absent (`None`), which means 1.
+///
+/// JavaScript's `R(r,g,b)` passes `undefined`, which the site replaces with 1. Any number,
+/// including NaN, is kept and printed as JavaScript prints it.
+pub trait Alpha {
+    /// The alpha as an optional number.
+    fn alpha(self) -> Option<f64>;
+}
+impl Alpha for f64 {
+    fn alpha(self) -> Option<f64> {
+        Some(self)
+    }
+}
+impl Alpha for Option<f64> {
+    fn alpha(self) -> Option<f64> {
+        self
+    }
+}
+impl Alpha for i32 {
+    fn alpha(self) -> Option<f64> {
+        Some(self as f64)
+    }
+}
+
+/// The value `R` returns: integer channels (already ToInt32'd) and the alpha as given.
+///
+/// It formats (`Display`) as the exact string dwitter's `R` builds, and converts to a fill style
+/// through the CSS parser, so it clamps, and is ignored when invalid, exactly as the string would be.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RColor {
+    /// `r|0`.
+    pub r: i32,
+    /// `g|0`.
+    pub g: i32,
+    /// `b|0`.
+    pub b: i32,
+    /// `a`, or 1 when it was absent.
+    pub a: f64,
+}
+
+impl RColor {
+    /// What the browser stores when this string is assigned to `fillStyle`; `None` if it ignores it.
+    pub fn to_color(&self) -> Option<Color> {
+        parse_css_color(&self.to_string())
+    }
+}
+
+impl fmt::Display for RColor {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "rgba({},{},{},{})",
+            self.r,
+            self.g,
+            self.b,
+            js_number_to_string(self.a)
+        )
+    }
+}
+
+/// dwitter's `R(r,g,b,a)`: an rgba colour. Pass `None` as `a` for JavaScript's `R(r,g,b)`.
+///
+/// ```
+/// use dweet::R;
+/// assert_eq!(R(255.9, -3.2, f64::NAN, 0.5).to_string(), "rgba(255,-3,0,0.5)");
+/// assert_eq!(R(1.0, 2.0, 3.0, None).to_string(), "rgba(1,2,3,1)");
+/// ```
+#[allow(non_snake_case)]
+pub fn R(r: f64, g: f64, b: f64, a: impl Alpha) -> RColor {
+    RColor {
+        r: to_int32(r),
+        g: to_int32(g),
+        b: to_int32(b),
+        a: a.alpha().unwrap_or(1.0),
+    }
+}
+
+/// Parses a CSS colour string the way a canvas `fillStyle` setter does.
+///
+/// Accepts `#rgb`, `#rgba`, `#rrggbb`, `#rrggbbaa`, `rgb()`/`rgba()` (comma or space syntax,
+/// numbers or percentages), `hsl()`/`hsla()`, `transparent` and the named colours. Channels are
+/// clamped to 0..=255 and rounded; alpha is clamped to 0..=1 and stored in 8 bits. Returns
+/// `None` for anything CSS rejects (`NaN`, `Infinity`, a missing channel), which the canvas ignores.
+pub fn parse_css_color(s: &str) -> Option<Color> {
+    let s = s.trim();
+    let lower = s.to_ascii_lowercase();
+    if let Some(hex) = lower.strip_prefix('#') {
+        return parse_hex(hex);
+    }
+    if let Some(open) = lower.find('(') {
+        let name = lower[..open].trim_end();
+        let inner = lower[open + 1..].strip_suffix(')')?;
+        return match name {
+            "rgb" | "rgba" => parse_rgb_args(inner),
+            "hsl" | "hsla" => parse_hsl_args(inner),
+            _ => None,
+        };
+    }
+    if lower == "transparent" {
+        return Some(Color::TRANSPARENT);
+    }
+    if !lower.chars().all(|c| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    let c = csscolorparser::parse(&lower).ok()?;
+    let [r, g, b, a] = c.to_rgba8();
+    Some(Color { r, g, b, a })
+}
+
+fn parse_hex(hex: &str) -> Option<Color> {
+    if !hex.chars().all(|c| c.is_ascii_hexdigit()) {
+        return None;
+    }
+    let d = |i: usize| u8::from_str_radix(&hex[i..i + 1], 16).ok().map(|v| v * 17);
+    let dd = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
+    match hex.len() {
+        3 => Some(Color {
+            r: d(0)?,
+            g: d(1)?,
+            b: d(2)?,
+            a: 255,
+        }),
+        4 => Some(Color {
+            r: d(0)?,
+            g: d(1)?,
+            b: d(2)?,
+            a: d(3)?,
+        }),
+        6 => Some(Color {
+            r: dd(0)?,
+            g: dd(2)?,
+            b: dd(4)?,
+            a: 255,
+        }),
+        8 => Some(Color {
+            r: dd(0)?,
+            g: dd(2)?,
+            b: dd(4)?,
+            a: dd(6)?,
+        }),
+        _ => None,
+    }
+}
+
+/// One CSS numeric token: a number, optionally followed by `%` or an angle unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Num {
+    Plain(f64),
+    Percent(f64),
+    Angle(f64), // in degrees
+}
+
+/// Parses a CSS `<number>` token exactly: `[+-]? (digits | digits? . digits) ([eE] [+-]? digits)?`.
+fn parse_css_number(s: &str) -> Option<(f64, &str)> {
+    let b = s.as_bytes();
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let int_start = i;
+    while i < b.len() && b[i].is_ascii_digit() {
+        i += 1;
+    }
+    let mut has_digits = i > int_start;
+    if i + 1 < b.len() && b[i] == b'.' && b[i + 1].is_ascii_digit() {
+        i += 1;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        has_digits = true;
+    }
+    if !has_digits {
+        return None;
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        let exp_start = j;
+        while j < b.len() && b[j].is_ascii_digit() {
+            j += 1;
+        }
+        if j > exp_start {
+            i = j;
+        }
+    }
+    let v: f64 = s[..i].parse().ok()?;
+    Some((v, &s[i..]))
+}
+
+fn parse_num(tok: &str) -> Option<Num> {
+    let (v, rest) = parse_css_number(tok)?;
+    if !v.is_finite() {
+        return None;
+    }
+    match rest {
+        "" => Some(Num::Plain(v)),
+        "%" => Some(Num::Percent(v)),
+        "deg" => Some(Num::Angle(v)),
+        "rad" => Some(Num::Angle(v.to_degrees())),
+        "grad" => Some(Num::Angle(v * 0.9)),
+        "turn" => Some(Num::Angle(v * 360.0)),
+        _ => None,
+    }
+}
+
+/// Splits the arguments of a colour function into its channels and optional alpha.
+/// Legacy syntax: `a, b, c[, d]`. Modern syntax: `a b c[ / d]`.
+fn split_args(inner: &str) -> Option<(Vec<&str>, Option<&str>)> {
+    if inner.contains(',') {
+        let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
+        if parts
+            .iter()
+            .any(|p| p.is_empty() || p.contains(char::is_whitespace))
+        {
+            return None;
+        }
+        match parts.len() {
+            3 => Some((parts, None)),
+            4 => Some((parts[..3].to_vec(), Some(parts[3]))),
+            _ => None,
+        }
+    } else {
+        let (chan, alpha) = match inner.split_once('/') {
+            Some((c, a)) => (c, Some(a.trim())),
+            None => (inner, None),
+        };
+        let parts: Vec<&str> = chan.split_whitespace().collect();
+        if parts.len() != 3
+            || alpha.is_some_and(|a| a.is_empty() || a.contains(char::is_whitespace))
+        {
+            return None;
+        }
+        Some((parts, alpha))
+    }
+}
+
+fn alpha_of(tok: Option<&str>) -> Option<u8> {
+    let a = match tok {
+        None => 1.0,
+        Some(t) => match parse_num(t)? {
+            Num::Plain(v) => v,
+            Num::Percent(p) => p / 100.0,
+            Num::Angle(_) => return None,
+        },
+    };
+    Some((a.clamp(0.0, 1.0) * 255.0).round() as u8)
+}
+
+fn channel(v: f64) -> u8 {
+    v.clamp(0.0, 255.0).round() as u8
+}
+
+fn parse_rgb_args(inner: &str) -> Option<Color> {
+    let (parts, alpha) = split_args(inner)?;
+    let nums: Vec<Num> = parts.iter().map(|p| parse_num(p)).collect::<Option<_>>()?;
+    let all_plain = nums.iter().all(|n| matches!(n, Num::Plain(_)));
+    let all_pct = nums.iter().all(|n| matches!(n, Num::Percent(_)));
+    if !(all_plain || all_pct) {
+        return None;
+    }
+    let v = |n: Num| match n {
+        Num::Plain(v) => channel(v),
+        Num::Percent(p) => channel(p * 2.55),
+        Num::Angle(_) => 0,
+    };
+    Some(Color {
+        r: v(nums[0]),
+        g: v(nums[1]),
+        b: v(nums[2]),
+        a: alpha_of(alpha)?,
+    })
+}
+
+fn parse_hsl_args(inner: &str) -> Option<Color> {
+    let (parts, alpha) = split_args(inner)?;
+    let h = match parse_num(parts[0])? {
+        Num::Plain(v) | Num::Angle(v) => v,
+        Num::Percent(_) => return None,
+    };
+    let pct = |p: &str| match parse_num(p)? {
+        Num::Percent(v) => Some((v / 100.0).clamp(0.0, 1.0)),
+        _ => None,
+    };
+    let (s, l) = (pct(parts[1])?, pct(parts[2])?);
+    let [r, g, b] = hsl_to_rgb(h, s, l);
+    Some(Color {
+        r: channel(r * 255.0),
+        g: channel(g * 255.0),
+        b: channel(b * 255.0),
+        a: alpha_of(alpha)?,
+    })
+}
+
+/// CSS Color 4's `hslToRgb`: hue in degrees, saturation and lightness in 0..=1.
+pub fn hsl_to_rgb(h: f64, s: f64, l: f64) -> [f64; 3] {
+    let h = h.rem_euclid(360.0);
+    let f = |n: f64| {
+        let k = (n + h / 30.0) % 12.0;
+        let a = s * l.min(1.0 - l);
+        l - a * (k - 3.0).min(9.0 - k).clamp(-1.0, 1.0)
+    };
+    [f(0.0), f(8.0), f(4.0)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn int32_like_js() {
+        assert_eq!(to_int32(f64::NAN), 0);
+        assert_eq!(to_int32(f64::INFINITY), 0);
+        assert_eq!(to_int32(-3.7), -3);
+        assert_eq!(to_int32(300.9), 300);
+        assert_eq!(to_int32(2147483648.0 + 5.0), -2147483643);
+        assert_eq!(to_int32(4294967296.0 + 7.0), 7);
+        assert_eq!(to_int32(-0.5), 0);
+        assert_eq!(to_int32(1e300), 0);
+    }
+
+    #[test]
+    fn numbers_print_like_js() {
+        let cases = [
+            (0.5, "0.5"),
+            (1.0, "1"),
+            (1e-7, "1e-7"),
+            (1.5e-7, "1.5e-7"),
+            (0.000001, "0.000001"),
+            (1e21, "1e+21"),
+            (1e20, "100000000000000000000"),
+            (123.456, "123.456"),
+            (-0.0, "0"),
+            (-2.5, "-2.5"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-Infinity"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (1e300, "1e+300"),
+        ];
+        for (v, s) in cases {
+            assert_eq!(js_number_to_string(v), s, "{v:e}");
+        }
+    }
+
+    #[test]
+    fn r_builds_the_site_string() {
+        assert_eq!(
+            R(f64::NAN, -1.5, 300.0, None).to_string(),
+            "rgba(0,-1,300,1)"
+        );
+        assert_eq!(
+            R(2147483653.0, 0.0, 0.0, 2.0).to_string(),
+            "rgba(-2147483643,0,0,2)"
+        );
+        assert_eq!(R(0.0, 0.0, 0.0, f64::NAN).to_string(), "rgba(0,0,0,NaN)");
+        assert_eq!(R(1.0, 2.0, 3.0, 1e-7).to_string(), "rgba(1,2,3,1e-7)");
+    }
+
+    #[test]
+    fn r_clamps_through_css() {
+        assert_eq!(
+            R(300.0, -5.0, 128.0, None).to_color(),
+            Some(Color::rgba8(255, 0, 128, 255))
+        );
+        assert_eq!(
+            R(1.0, 2.0, 3.0, 2.0).to_color(),
+            Some(Color::rgba8(1, 2, 3, 255))
+        );
+        assert_eq!(
+            R(1.0, 2.0, 3.0, -1.0).to_color(),
+            Some(Color::rgba8(1, 2, 3, 0))
+        );
+        assert_eq!(
+            R(1.0, 2.0, 3.0, 0.5).to_color(),
+            Some(Color::rgba8(1, 2, 3, 128))
+        );
+        // 1e-7 is a valid CSS number; it rounds to alpha 0.
+        assert_eq!(
+            R(1.0, 2.0, 3.0, 1e-7).to_color(),
+            Some(Color::rgba8(1, 2, 3, 0))
+        );
+        assert_eq!(R(1.0, 2.0, 3.0, f64::NAN).to_color(), None);
+        assert_eq!(R(1.0, 2.0, 3.0, f64::INFINITY).to_color(), None);
+    }
+
+    #[test]
+    fn css_strings() {
+        let p = parse_css_color;
+        assert_eq!(p("#f00"), Some(Color::rgba8(255, 0, 0, 255)));
+        assert_eq!(p("#00ff0080"), Some(Color::rgba8(0, 255, 0, 128)));
+        assert_eq!(p("red"), Some(Color::rgba8(255, 0, 0, 255)));
+        assert_eq!(p("RED"), Some(Color::rgba8(255, 0, 0, 255)));
+        assert_eq!(p("rgb(10%,20%,30%)"), Some(Color::rgba8(26, 51, 77, 255)));
+        assert_eq!(p("rgb(1 2 3 / 50%)"), Some(Color::rgba8(1, 2, 3, 128)));
+        assert_eq!(p("hsl(0,100%,50%)"), Some(Color::rgba8(255, 0, 0, 255)));
+        assert_eq!(
+            p("hsl(120deg 100% 25%)"),
+            Some(Color::rgba8(0, 128, 0, 255))
+        );
+        assert_eq!(
+            p("hsla(240,100%,50%,.5)"),
+            Some(Color::rgba8(0, 0, 255, 128))
+        );
+        assert_eq!(p("hsl(-120,100%,50%)"), Some(Color::rgba8(0, 0, 255, 255)));
+        assert_eq!(p("rgba(1,2,3)"), Some(Color::rgba8(1, 2, 3, 255)));
+        assert_eq!(p("rgba(1,2,3,4,5)"), None);
+        assert_eq!(p("rgba(1,2%,3)"), None);
+        assert_eq!(p("notacolour"), None);
+        assert_eq!(p(""), None);
+        assert_eq!(p("#ggg"), None);
+    }
+}

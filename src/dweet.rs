@@ -1,0 +1,71 @@
+//! What a dweet is to the runtime: the [`Dweet`] trait, closures as dweets, and `S`, `C`, `T`.
+//!
+//! A dweet is the body of `u(t)`. Ported to Rust it is a closure `|t, x| { ... }`, or a type with
+//! a `frame` method, that draws into the [`Context`]. It keeps its own state between calls, as a
+//! dweet keeps state on `u` and in globals: a closure captures it, a type holds it in fields.
+
+use crate::canvas::Context;
+use std::time::Duration;
+
+/// A dweet: called once per frame with the site's `t` and the canvas/context `x`.
+pub trait Dweet {
+    /// One call of `u(t)`. `x.frame()` is the global `frame` (n+1 on call n).
+    fn frame(&mut self, t: f64, x: &mut Context);
+
+    /// A status line the host shows beside the clock (the photon dweet shows its photon count
+    /// and error estimate). Default: none.
+    fn status(&self) -> Option<String> {
+        None
+    }
+
+    /// Live mode only: the time left in this 1/60 s frame, which an adaptive dweet may spend on
+    /// extra work before its next `frame` call. Headless runs never call it, so their output
+    /// depends only on the frame number. Default: ignored.
+    fn set_live_budget(&mut self, _budget: Option<Duration>) {}
+}
+
+impl<F: FnMut(f64, &mut Context)> Dweet for F {
+    fn frame(&mut self, t: f64, x: &mut Context) {
+        self(t, x)
+    }
+}
+
+/// `S`: `Math.sin`.
+#[allow(non_snake_case)]
+#[inline]
+pub fn S(v: f64) -> f64 {
+    v.sin()
+}
+
+/// `C`: `Math.cos`.
+#[allow(non_snake_case)]
+#[inline]
+pub fn C(v: f64) -> f64 {
+    v.cos()
+}
+
+/// `T`: `Math.tan`.
+#[allow(non_snake_case)]
+#[inline]
+pub fn T(v: f64) -> f64 {
+    v.tan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closures_are_dweets_and_keep_state() {
+        let mut calls = 0;
+        let mut d = |t: f64, x: &mut Context| {
+            calls += 1;
+            x.fill_rect(t, 0.0, 1.0, 1.0);
+        };
+        let mut x = Context::with_size(4, 4);
+        Dweet::frame(&mut d, 0.0, &mut x);
+        Dweet::frame(&mut d, 1.0, &mut x);
+        assert_eq!(calls, 2);
+        assert_eq!(x.pixmap().unwrap().pixel(1, 0).unwrap().alpha(), 255);
+    }
+}
