@@ -29,7 +29,7 @@ pub enum Command {
     /// Example: dweet capture default --frames 0,90,600 --out out
     Capture(CaptureArgs),
     /// List the dweets with a one-line description each.
-    List,
+    List(ListArgs),
 }
 
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
@@ -108,6 +108,14 @@ impl RunArgs {
             dweet: DweetFlags::default(),
         }
     }
+}
+
+/// `dweet list`.
+#[derive(Debug, Clone, ClapArgs)]
+pub struct ListArgs {
+    /// Print a JSON array of {name, description, js} instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `dweet capture`.

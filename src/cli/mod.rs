@@ -8,7 +8,7 @@ pub mod args;
 
 use crate::registry;
 use anyhow::{Context as _, Result};
-use args::{Args, CaptureArgs, Command, RunArgs};
+use args::{Args, CaptureArgs, Command, ListArgs, RunArgs};
 use clap::Parser;
 use std::io::Write;
 use std::process::ExitCode;
@@ -41,12 +41,20 @@ pub fn run(args: Args) -> Result<ExitCode> {
         None => run_window(RunArgs::default_for(registry::DEFAULT_DWEET)),
         Some(Command::Run(a)) => run_window(a),
         Some(Command::Capture(a)) => run_capture(a),
-        Some(Command::List) => run_list(),
+        Some(Command::List(a)) => run_list(a),
     }
 }
 
-fn run_list() -> Result<ExitCode> {
+fn run_list(a: ListArgs) -> Result<ExitCode> {
     let mut out = std::io::stdout().lock();
+    if a.json {
+        let list: Vec<_> = registry::all()
+            .iter()
+            .map(|e| serde_json::json!({"name": e.name, "description": e.description, "js": e.js}))
+            .collect();
+        writeln!(out, "{}", serde_json::to_string_pretty(&list)?)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let w = registry::all()
         .iter()
         .map(|e| e.name.len())
