@@ -114,6 +114,10 @@ pub fn capture(
             if let Some(e) = &r.error {
                 errors.push((r.n, e.clone()));
             }
+            if r.over_limit {
+                let secs = r.elapsed.as_secs_f64();
+                errors.push((r.n, format!("the call took {secs:.1} s, over dwitter's 4.1 s frame limit (the site would pause the dweet)")));
+            }
         });
         for (fe, e) in errors.drain(..) {
             if let Some(line) = runner.errors.record(e.as_str()) {

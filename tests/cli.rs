@@ -1,0 +1,90 @@
+//! The command line: help, listing, and one-line errors with a non-zero exit for bad input.
+
+use std::process::{Command, Output};
+
+fn dweet(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dweet"))
+        .args(args)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn list_shows_every_dweet() {
+    let o = dweet(&["list"]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    for e in dweet::registry::all() {
+        assert!(
+            out.lines()
+                .any(|l| l.starts_with(e.name) && l.contains(e.description)),
+            "{out}"
+        );
+    }
+    let j: serde_json::Value = serde_json::from_slice(&dweet(&["list", "--json"]).stdout).unwrap();
+    assert_eq!(j.as_array().unwrap().len(), dweet::registry::all().len());
+    assert!(j[0]["js"].as_str().is_some());
+}
+
+fn assert_one_line_error(o: &Output, needle: &str) {
+    assert!(!o.status.success());
+    let e = stderr(o);
+    assert!(e.contains(needle), "expected {needle:?} in {e:?}");
+    assert!(!e.contains("panicked"), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+}
+
+#[test]
+fn unknown_dweet() {
+    let dir = std::env::temp_dir().join(format!("dweet-cli-{}", std::process::id()));
+    let o = dweet(&["capture", "nope", "--out", dir.to_str().unwrap()]);
+    assert_one_line_error(&o, "no dweet called \"nope\"");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!dir.exists(), "nothing is created for a bad name");
+}
+
+#[test]
+fn bad_frame_lists() {
+    for (list, needle) in [
+        ("5,-1", "\"-1\""),
+        ("abc", "\"abc\""),
+        ("0..=99999999", "more than 100000"),
+        ("1,,2", "empty item"),
+    ] {
+        let o = dweet(&[
+            "capture",
+            "default",
+            "--frames",
+            list,
+            "--out",
+            "/tmp/dweet-never",
+        ]);
+        assert_one_line_error(&o, needle);
+    }
+}
+
+#[test]
+fn unwritable_output_directory() {
+    let o = dweet(&[
+        "capture",
+        "default",
+        "--frames",
+        "0",
+        "--out",
+        "/proc/dweet-cannot-write",
+    ]);
+    assert_one_line_error(&o, "creating output directory /proc/dweet-cannot-write");
+}
+
+#[test]
+fn clap_rejects_unknown_flags_with_usage() {
+    let o = dweet(&["capture", "default", "--bogus"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--bogus"));
+}
