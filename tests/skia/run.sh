@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Canvas fidelity against real Skia: renders every registered dweet's JavaScript with Node's
+# @napi-rs/canvas and compares it with the Rust port (see README.md). Exits non-zero when a
+# dweet's PSNR is below its threshold in config.json, or when the harness's own checks fail.
+#
+# Environment: DWEET_SKIA_PROFILE=debug|release (default debug, the build `cargo test` makes),
+#              DWEET_SKIA_OUT=DIR (images; default target/skia), extra arguments go to compare.mjs
+#              (e.g. --only default).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+
+command -v node >/dev/null || { echo "tests/skia: node (v18+) is required" >&2; exit 2; }
+
+# npm dependencies, pinned to exact versions in package.json; no lock file is kept.
+if [ ! -d "$here/node_modules/@napi-rs/canvas" ] || [ ! -d "$here/node_modules/pngjs" ]; then
+  (cd "$here" && npm install --no-audit --no-fund --no-package-lock)
+fi
+
+profile="${DWEET_SKIA_PROFILE:-debug}"
+case "$profile" in
+  debug) (cd "$root" && cargo build --bin dweet) ;;
+  release) (cd "$root" && cargo build --release --bin dweet) ;;
+  *) echo "tests/skia: DWEET_SKIA_PROFILE must be debug or release, not $profile" >&2; exit 2 ;;
+esac
+target="${CARGO_TARGET_DIR:-$root/target}"
+case "$target" in /*) ;; *) target="$root/$target" ;; esac
+bin="$target/$profile/dweet"
+
+# The harness's own semantics (clock, globals, canvas reset, self-drawImage, ...).
+node --test "$here/selftest.mjs"
+
+out="${DWEET_SKIA_OUT:-$root/target/skia}"
+exec node "$here/compare.mjs" --bin "$bin" --out "$out" --cases "$@"
