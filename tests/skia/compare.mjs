@@ -204,7 +204,7 @@ function runCases(config, outDir, registry) {
     const same = registry.find((e) => e.js.trim() === c.code.trim())?.name ?? null;
     const port = c.port ?? same;
     if (c.port && registry.some((e) => e.name === c.port)) ports.push({ name: c.port, js: c.code, frames, from: name });
-    else if (c.port) failures.push(`case ${name}: port ${c.port} is not in the registry`);
+    else if (c.port && registry.length) failures.push(`case ${name}: port ${c.port} is not in the registry`);
     rows.push([name, frames.join(','), `${last.width}x${last.height}`, errs.length, det ? 'yes' : 'NO', `${ok}/${c.expects.length}`, port ?? '-']);
   }
   return { rows, failures, ports, count: files.length };
@@ -249,7 +249,13 @@ async function main() {
   const rows = [header];
   const summary = [['dweet', 'frames', 'min PSNR dB', 'threshold', 'result', 'Skia time']];
   for (const { entry, settings, label } of toCompare) {
-    const r = await compareDweet(args.bin, entry, settings, args.out, label);
+    let r;
+    try {
+      r = await compareDweet(args.bin, entry, settings, args.out, label);
+    } catch (e) {
+      // One dweet that breaks the harness (a canvas too large to allocate, ...) fails alone.
+      r = { rows: [], minPsnr: -Infinity, failures: [`${label}: comparison failed: ${e.message}`], nodeMs: 0 };
+    }
     rows.push(...r.rows);
     failures.push(...r.failures);
     const pass = r.failures.length === 0;
