@@ -268,7 +268,7 @@ async function main() {
     table(summary);
     console.log(`\nimages: ${args.out}/{node,rust,diff}`);
   } else if (args.registry) {
-    failures.push('nothing was compared: the registry is empty');
+    failures.push('nothing was compared (empty registry, or --only matched nothing)');
   }
   if (failures.length) {
     console.log('\nFAILED:');

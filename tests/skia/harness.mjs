@@ -11,9 +11,10 @@
 // - `u` is the dweet compiled as `new Function("t", code)` in sloppy mode, in its own global scope
 //   (a `vm` context), so implicit globals (`i=0` without `var`) persist across frames, as on
 //   `window`, and never leak into another dweet. `u` is also a global, so `u.foo` persists.
-// - The clock: `time = frame/60; if (time*60 | 0 == frame-1) time += 0.000001; frame++; u(time)`.
-//   By JS precedence that is `t = n/60 + (n > 0 ? 1e-6 : 0)` on call n, with `frame == n+1` inside u.
-//   `time` is a global too, as on the site.
+// - The clock is the site's loop body, run on the dweet's globals:
+//   `time = frame/FPS; if (time*FPS | 0 == frame-1) time += 0.000001; frame++; u(time)`.
+//   By JS precedence that is `t = n/60 + (n > 0 ? 1e-6 : 0)` on call n, with `frame == n+1` inside
+//   u, unless the dweet assigns `frame` itself, which moves the site's clock too.
 // - The canvas is never cleared between frames. An exception thrown by u is recorded and u goes on
 //   being called next frame. A code error at load time makes every frame throw it.
 // - A frame running longer than the site's ~4.1 s limit pauses the dweet: later frames draw nothing.
@@ -98,19 +99,14 @@ export class DweetRunner {
     attachStyle(c);
     const x = c.getContext('2d');
     this.canvas = c;
-    const g = {
-      c,
-      x,
-      time: 0,
-      frame: 0,
-    };
+    const g = { c, x, time: 0, frame: 0 };
     this.global = vm.createContext(g, { name: 'dweet' });
     // S, C, T, R and u are made inside the context, so they belong to its realm, like the site's.
     vm.runInContext(
       'var S = Math.sin, C = Math.cos, T = Math.tan;' +
         'function R(r,g,b,a) { a = a === undefined ? 1 : a;' +
         ' return "rgba("+(r|0)+","+(g|0)+","+(b|0)+","+a+")"; }' +
-        'var window = globalThis, self = globalThis;',
+        'var window = globalThis, self = globalThis, FPS = 60;',
       this.global,
     );
     if (opts.seed !== undefined && opts.seed !== null) {
@@ -126,7 +122,12 @@ export class DweetRunner {
         throw e;
       };
     }
-    this.callU = new vm.Script('u(time)', { filename: 'dweet-frame' });
+    // The site's loop body, run in the dweet's realm on its globals: a dweet that changes
+    // `frame` (some reset it) moves the clock on the site, and so it does here.
+    this.callU = new vm.Script(
+      'time = frame/FPS; if (time * FPS | 0 == frame - 1) { time += 0.000001; } frame++; u(time);',
+      { filename: 'dweet-frame' },
+    );
   }
 
   /** Runs the next frame (call n = this.n). Returns the error it threw, or null. */
@@ -134,8 +135,6 @@ export class DweetRunner {
     const n = this.n++;
     if (this.paused) return this.lastError;
     const g = this.global;
-    g.time = siteTime(n);
-    g.frame = n + 1;
     try {
       this.callU.runInContext(g, { timeout: this.timeoutMs });
       this.lastError = null;
@@ -158,7 +157,7 @@ export class DweetRunner {
   /** A copy of the bitmap as premultiplied RGBA bytes (what Skia stores), with its size. */
   pixels() {
     const { width, height } = this.size();
-    const data = width * height > 0 ? Uint8Array.from(this.canvas.data()) : new Uint8Array(0);
+    const data = width * height > 0 ? new Uint8Array(this.canvas.data()) : new Uint8Array(0);
     return { width, height, data, premultiplied: true, style: { ...this.canvas.style } };
   }
 }

@@ -11,11 +11,14 @@ export function readPng(path) {
   return { width: png.width, height: png.height, data: new Uint8Array(png.data) };
 }
 
-/** Encodes straight 8-bit RGBA as PNG bytes. */
+/**
+ * Encodes straight 8-bit RGBA as PNG bytes. These are images to look at, so speed wins over size:
+ * no row filter and the fastest deflate level (about 60 ms a 1920x1080 frame instead of 400).
+ */
 export function encodePng(width, height, data) {
   const png = new PNG({ width, height });
   png.data = Buffer.from(data.buffer, data.byteOffset, data.length);
-  return PNG.sync.write(png);
+  return PNG.sync.write(png, { deflateLevel: 1, filterType: 0 });
 }
 
 /**

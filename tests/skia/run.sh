@@ -28,7 +28,7 @@ case "$target" in /*) ;; *) target="$root/$target" ;; esac
 bin="$target/$profile/dweet"
 
 # The harness's own semantics (clock, globals, canvas reset, self-drawImage, ...).
-node --test "$here/selftest.mjs"
+node --test --test-reporter=spec "$here/selftest.mjs"
 
 out="${DWEET_SKIA_OUT:-$root/target/skia}"
 exec node "$here/compare.mjs" --bin "$bin" --out "$out" --cases "$@"

@@ -28,6 +28,12 @@ test('t and frame follow the site clock', () => {
   }
 });
 
+test('a dweet that assigns frame moves the clock, as on the site', () => {
+  const r = new DweetRunner('u.ts=u.ts||[];u.ts.push(t);if(frame==3)frame=0');
+  for (let k = 0; k < 5; k++) r.step();
+  assert.deepEqual(plain(r.global.u.ts), [siteTime(0), siteTime(1), siteTime(2), siteTime(0), siteTime(1)]);
+});
+
 test('R is the site function', () => {
   const r = new DweetRunner('u.out=[R(1.9,-2.5,300),R(0,0,0,0.5),R(NaN,1/0,2**32+7,1e-7),R(1,2,3,undefined),R(1,2,3,null)]');
   r.step();

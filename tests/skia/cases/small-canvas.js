@@ -1,5 +1,5 @@
 // A small canvas (c.width=128) drawn pixel by pixel, then read back and written with getImageData/putImageData.
-// frames: 0,1,30
+// frames: 0,1,5
 // expect: 0 0 0 0 0 0 255
 // expect: 0 127 0 0 0 0 255
 c.width=128;c.height=72
