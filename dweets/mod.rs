@@ -3,6 +3,7 @@
 use crate::registry::Entry;
 
 pub mod default;
+pub mod photon;
 
 /// The registry's entries, in `dweet list` order.
-pub static ALL: &[Entry] = &[default::ENTRY];
+pub static ALL: &[Entry] = &[photon::ENTRY, default::ENTRY];

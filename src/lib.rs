@@ -27,6 +27,7 @@ pub mod color;
 pub mod display;
 pub mod dweet;
 pub mod metrics;
+pub mod photon;
 pub mod progress;
 pub mod registry;
 pub mod runner;

@@ -20,7 +20,7 @@ pub struct Entry {
 }
 
 /// The dweet `dweet` runs with no arguments.
-pub const DEFAULT_DWEET: &str = "default";
+pub const DEFAULT_DWEET: &str = "photon";
 
 /// Every dweet, in the order `dweet list` shows them.
 pub fn all() -> &'static [Entry] {

@@ -1,0 +1,1 @@
+c.width&=i=8320;c.style='filter:invert(1';H=_=>(X-1|Z-1)>>7|Y-1>>6||!((X-40|Z-56)>>5|Y-40>>5);for(t||(a=b=z=.5);i--;x.fillRect(i&127,i>>7,1,v)){for(X=88,Y=12,Z=64,r=0;r<2;)X+=a,Y+=b,Z+=z,H()?(u[k=[~X,~Y,~Z]]|=z,u[k]++,r++,a=b,b=z,z=S(X*1e3+t)*1e4%1):r=0;for(p=(i&127)/64-1,q=(i>>7)/64-.5,X=64,Y=32,Z=.5;!H();Z++)X+=p,Y+=q;v=(u[[~X,~Y,~Z]]/t)**.5/7}

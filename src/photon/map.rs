@@ -1,0 +1,241 @@
+//! The photon map: a count per cell, behind the small [`CellMap`] trait.
+//!
+//! The dweet keeps its map on `u`, the dweet function object, with string keys: `k=[~X,~Y,~Z]`
+//! is coerced to `"-89,-13,-65"`, `u[k]|=z` turns a missing property into 0, and `u[k]++` counts.
+//! None of that is needed here: a key is the three integers themselves ([`Cell`]), and a count
+//! is a `u32`. The room is bounded, so the default map is a [`DenseGrid`] over the cells photons
+//! can reach; [`HashCells`] (an Fx hash map) is the general one, used when a grid would be too
+//! large, and kept to measure the grid against. Both give the same counts (tested).
+//!
+//! Counts saturate at `u32::MAX`. (In the JavaScript, `u[k]|=z` would wrap a count past 2^31-1
+//! to negative; no cell gets near that in any run this crate makes.)
+
+use super::march::Cell;
+use rustc_hash::FxHashMap;
+
+/// A map from cells to photon counts.
+pub trait CellMap: Send + Sync + std::fmt::Debug {
+    /// Adds one count to `cell` (`u[k]|=z,u[k]++`).
+    fn add(&mut self, cell: Cell);
+    /// The count of `cell` (0 if never hit: the JavaScript's `undefined`).
+    fn get(&self, cell: Cell) -> u32;
+    /// Every cell with a count, sorted by key.
+    fn cells(&self) -> Vec<(Cell, u32)>;
+    /// The sum of all counts.
+    fn total(&self) -> u64;
+    /// A short name for messages and benchmarks.
+    fn kind(&self) -> &'static str;
+}
+
+/// The largest dense grid, in bytes, before the map falls back to a hash map.
+pub const MAX_GRID_BYTES: u64 = 512 << 20;
+
+/// A dense grid of counts over a box of keys, with a hash map for any key outside it, so a
+/// photon that strays past the bounds is still counted.
+#[derive(Debug, Clone)]
+pub struct DenseGrid {
+    lo: Cell,
+    dims: [usize; 3],
+    counts: Vec<u32>,
+    outside: FxHashMap<Cell, u32>,
+    total: u64,
+}
+
+impl DenseGrid {
+    /// A grid over the inclusive key range `lo..=hi`; `None` if it is empty or would take more
+    /// than [`MAX_GRID_BYTES`].
+    pub fn new(lo: Cell, hi: Cell) -> Option<DenseGrid> {
+        let mut dims = [0usize; 3];
+        for a in 0..3 {
+            if hi[a] < lo[a] {
+                return None;
+            }
+            dims[a] = (hi[a] as i64 - lo[a] as i64 + 1) as usize;
+        }
+        let n = dims
+            .iter()
+            .try_fold(1u64, |acc, &d| acc.checked_mul(d as u64))?;
+        if n.checked_mul(4)? > MAX_GRID_BYTES {
+            return None;
+        }
+        Some(DenseGrid {
+            lo,
+            dims,
+            counts: vec![0; n as usize],
+            outside: FxHashMap::default(),
+            total: 0,
+        })
+    }
+
+    /// The index of `cell` in the grid, if it is inside.
+    #[inline]
+    pub fn index(&self, c: Cell) -> Option<usize> {
+        let x = c[0].wrapping_sub(self.lo[0]) as u32 as usize;
+        let y = c[1].wrapping_sub(self.lo[1]) as u32 as usize;
+        let z = c[2].wrapping_sub(self.lo[2]) as u32 as usize;
+        if x < self.dims[0] && y < self.dims[1] && z < self.dims[2] {
+            Some((z * self.dims[1] + y) * self.dims[0] + x)
+        } else {
+            None
+        }
+    }
+
+    /// The count at a grid index from [`index`](Self::index).
+    #[inline]
+    pub fn at(&self, i: usize) -> u32 {
+        self.counts[i]
+    }
+}
+
+impl CellMap for DenseGrid {
+    #[inline]
+    fn add(&mut self, cell: Cell) {
+        self.total += 1;
+        match self.index(cell) {
+            Some(i) => self.counts[i] = self.counts[i].saturating_add(1),
+            None => {
+                let c = self.outside.entry(cell).or_insert(0);
+                *c = c.saturating_add(1);
+            }
+        }
+    }
+
+    #[inline]
+    fn get(&self, cell: Cell) -> u32 {
+        match self.index(cell) {
+            Some(i) => self.counts[i],
+            None => self.outside.get(&cell).copied().unwrap_or(0),
+        }
+    }
+
+    fn cells(&self) -> Vec<(Cell, u32)> {
+        let [dx, dy, _] = self.dims;
+        let mut v: Vec<(Cell, u32)> = self
+            .counts
+            .iter()
+            .enumerate()
+            .filter(|(_, &n)| n > 0)
+            .map(|(i, &n)| {
+                let (x, y, z) = (i % dx, (i / dx) % dy, i / (dx * dy));
+                (
+                    [
+                        self.lo[0] + x as i32,
+                        self.lo[1] + y as i32,
+                        self.lo[2] + z as i32,
+                    ],
+                    n,
+                )
+            })
+            .collect();
+        v.extend(self.outside.iter().map(|(k, n)| (*k, *n)));
+        v.sort_unstable();
+        v
+    }
+
+    fn total(&self) -> u64 {
+        self.total
+    }
+
+    fn kind(&self) -> &'static str {
+        "dense grid"
+    }
+}
+
+/// A hash map of counts: any key, memory in proportion to the cells hit.
+#[derive(Debug, Clone, Default)]
+pub struct HashCells {
+    counts: FxHashMap<Cell, u32>,
+    total: u64,
+}
+
+impl HashCells {
+    /// An empty map.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl CellMap for HashCells {
+    #[inline]
+    fn add(&mut self, cell: Cell) {
+        self.total += 1;
+        let c = self.counts.entry(cell).or_insert(0);
+        *c = c.saturating_add(1);
+    }
+
+    #[inline]
+    fn get(&self, cell: Cell) -> u32 {
+        self.counts.get(&cell).copied().unwrap_or(0)
+    }
+
+    fn cells(&self) -> Vec<(Cell, u32)> {
+        let mut v: Vec<(Cell, u32)> = self.counts.iter().map(|(k, n)| (*k, *n)).collect();
+        v.sort_unstable();
+        v
+    }
+
+    fn total(&self) -> u64 {
+        self.total
+    }
+
+    fn kind(&self) -> &'static str {
+        "hash map"
+    }
+}
+
+/// The map for cells in `lo..=hi`: a dense grid when it fits in [`MAX_GRID_BYTES`], otherwise a
+/// hash map, with the reason as the second value.
+pub fn for_bounds(lo: Cell, hi: Cell) -> (Box<dyn CellMap>, Option<String>) {
+    match DenseGrid::new(lo, hi) {
+        Some(g) => (Box::new(g), None),
+        None => {
+            let cells: f64 = (0..3)
+                .map(|a| (hi[a] as f64 - lo[a] as f64 + 1.0).max(0.0))
+                .product();
+            let why = format!(
+                "a dense grid of {cells:.0} cells would take {:.0} MiB (limit {} MiB): using a hash map",
+                cells * 4.0 / 1048576.0,
+                MAX_GRID_BYTES >> 20
+            );
+            (Box::new(HashCells::new()), Some(why))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_and_hash_agree_inside_and_outside() {
+        let mut g = DenseGrid::new([-10, -5, -3], [4, 2, 7]).unwrap();
+        let mut h = HashCells::new();
+        let mut s = 12345u64;
+        for _ in 0..20_000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let c = [
+                ((s >> 33) % 20) as i32 - 12,
+                ((s >> 40) % 10) as i32 - 6,
+                ((s >> 50) % 14) as i32 - 4,
+            ];
+            g.add(c);
+            h.add(c);
+        }
+        assert_eq!(g.cells(), h.cells());
+        assert_eq!(g.total(), 20_000);
+        assert_eq!(g.get([-12, -6, -4]), h.get([-12, -6, -4]));
+        assert_eq!(g.get([100, 0, 0]), 0);
+    }
+
+    #[test]
+    fn too_large_grids_fall_back() {
+        assert!(DenseGrid::new([0; 3], [-1, 0, 0]).is_none());
+        let (m, why) = for_bounds([0; 3], [4095; 3]);
+        assert_eq!(m.kind(), "hash map");
+        assert!(why.unwrap().contains("MiB"));
+        let (m, why) = for_bounds([0; 3], [9; 3]);
+        assert_eq!((m.kind(), why), ("dense grid", None));
+    }
+}

@@ -1,0 +1,94 @@
+//! The dweet's own model, operation by operation.
+//!
+//! At each landing inside a surface, `a=b,b=z,z=S(X*1e3+t)*1e4%1`: the step's Y moves to X,
+//! its Z moves to Y, and only Z is new. The new Z comes from a feedback PRNG: `Math.sin` of the
+//! photon's X (scaled by 1000, so that neighbouring landings decorrelate) plus `t`, with the
+//! fraction of ten thousand times it kept, sign and all, giving a value in (-1, 1). So the step
+//! is a point in the cube, its length anywhere from 0 to √3, and the randomness is derived from
+//! the very geometry it traverses.
+//!
+//! `sin` is [`libm::sin`], the fdlibm lineage V8's `Math.sin` also comes from, so the values
+//! agree bit for bit (checked against Node in `tests/photon_js.rs`). There is no per-photon
+//! seed: the step a photon ends with is the next photon's first step, so this model is traced
+//! in order, one photon after another.
+
+use super::{Model, Stepper};
+use crate::photon::scene::Vec3;
+
+/// The dweet's first step, `a=b=z=.5`, set when `t` is 0.
+pub const FIRST_STEP: Vec3 = [0.5, 0.5, 0.5];
+
+/// The feedback PRNG: `S(X*1e3+t)*1e4%1`.
+#[inline]
+pub fn prng(x: f64, t: f64) -> f64 {
+    (libm::sin(x * 1e3 + t) * 1e4) % 1.0
+}
+
+/// The dweet model: the clock and the step carried from one photon to the next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DweetModel {
+    /// The `t` of the current `u(t)` call.
+    pub t: f64,
+    /// The step the next photon starts with (`a`, `b`, `z`).
+    pub carry: Vec3,
+}
+
+impl DweetModel {
+    /// The state after `t||(a=b=z=.5)` at t = 0.
+    pub fn new() -> Self {
+        DweetModel {
+            t: 0.0,
+            carry: FIRST_STEP,
+        }
+    }
+}
+
+impl Default for DweetModel {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Stepper for DweetModel {
+    #[inline]
+    fn redirect(&mut self, pos: Vec3, step: Vec3) -> Vec3 {
+        // a=b, b=z, z=S(X*1e3+t)*1e4%1
+        let next = [step[1], step[2], prng(pos[0], self.t)];
+        self.carry = next;
+        next
+    }
+}
+
+impl Model for DweetModel {
+    fn emit(&mut self) -> (Vec3, Vec3) {
+        ([0.0; 3], self.carry)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cycles_y_and_z_into_x_and_y() {
+        let mut m = DweetModel {
+            t: 1.5,
+            carry: FIRST_STEP,
+        };
+        let s = m.redirect([3.25, 0.0, 0.0], [0.1, 0.2, 0.3]);
+        assert_eq!(&s[..2], &[0.2, 0.3]);
+        assert_eq!(s[2], prng(3.25, 1.5));
+        assert!(s[2].abs() < 1.0);
+        assert_eq!(m.emit().1, s);
+        // Values in (-1, 1), both signs, spread over the range.
+        let (mut neg, mut big) = (0, 0);
+        for i in 0..10_000 {
+            let v = prng(i as f64 * 0.0137 + 0.5, 2.0);
+            assert!(v.abs() < 1.0);
+            neg += (v < 0.0) as u32;
+            big += (v.abs() > 0.9) as u32;
+        }
+        assert!((4500..5500).contains(&neg), "{neg}");
+        assert!((700..1300).contains(&big), "{big}");
+    }
+}

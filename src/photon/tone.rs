@@ -1,0 +1,166 @@
+//! Tone mapping: from a cell's photon count to a pixel's grey, and how that grey is inked.
+//!
+//! The dweet draws each pixel as `x.fillRect(X,Y,1,v)` in black, with `v=(u[k]/t)**.5/7`: the
+//! fractional height gives a grey through anti-aliasing, and `c.style='filter:invert(1'`
+//! turns the black ink into light. `u[k]/t` is the count per second of photons traced, since
+//! the dweet traces a fixed 8320 photons per frame; a cell never hit gives `undefined/t`, NaN,
+//! and at t = 0 every count gives Infinity: `fillRect` ignores both, so those pixels stay black.
+//! [`js_height`] is that expression, and [`ink_column`] what the browser does with it,
+//! including a `v` over 1 spilling into the row below.
+//!
+//! [`Tone`] is the general form, for any number of photons per frame and any scale: the count
+//! is normalised by the photons emitted so far (so the brightness stays put as counts grow),
+//! and by the cells per unit area, then raised to `1/gamma` after `exposure`. With the defaults
+//! (exposure 1, gamma 2) it is the dweet's curve. No photons yet gives 0, never NaN.
+
+use anyhow::{bail, Result};
+
+/// Photons the dweet traces per second of `t`: 8320 per frame at 60 frames per second.
+pub const DWEET_PHOTONS_PER_SECOND: f64 = 8320.0 * 60.0;
+
+/// The dweet's pixel height for a count: `(count/t)**.5/7`, NaN for a cell never hit.
+///
+/// (`**.5` is exactly `Math.sqrt` in V8, whose `pow` is fdlibm's, which special-cases y = 0.5.)
+#[inline]
+pub fn js_height(count: u32, t: f64) -> f64 {
+    if count == 0 {
+        return f64::NAN; // undefined/t
+    }
+    (count as f64 / t).sqrt() / 7.0
+}
+
+/// Exposure and gamma.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tone {
+    /// Multiplies the normalised count before the gamma curve. Default: 1.
+    pub exposure: f64,
+    /// The curve's exponent is 1/gamma. Default: 2 (the dweet's square root).
+    pub gamma: f64,
+}
+
+impl Default for Tone {
+    fn default() -> Self {
+        Tone {
+            exposure: 1.0,
+            gamma: 2.0,
+        }
+    }
+}
+
+impl Tone {
+    /// A tone curve; an error naming the flag when a value is not a positive finite number.
+    pub fn new(exposure: f64, gamma: f64) -> Result<Tone> {
+        if !(exposure.is_finite() && exposure > 0.0) {
+            bail!("--exposure must be a positive number, not {exposure}");
+        }
+        if !(gamma.is_finite() && gamma > 0.0) {
+            bail!("--gamma must be a positive number, not {gamma}");
+        }
+        Ok(Tone { exposure, gamma })
+    }
+
+    /// The grey, in [0, 1], of a cell with `count` photons after `photons` were emitted in a
+    /// scene of `scale` cells per unit. 0 when no photon has been emitted.
+    #[inline]
+    pub fn value(&self, count: u32, photons: u64, scale: u32) -> f64 {
+        if photons == 0 || count == 0 {
+            return 0.0;
+        }
+        let k = scale as f64;
+        let per_second = count as f64 * DWEET_PHOTONS_PER_SECOND / photons as f64 * k * k;
+        let v = (self.exposure * per_second / 49.0).powf(1.0 / self.gamma);
+        if v.is_finite() {
+            v.clamp(0.0, 1.0)
+        } else {
+            1.0
+        }
+    }
+}
+
+/// An alpha in 0..=255 from a coverage in [0, 1].
+#[inline]
+pub fn alpha_of(cov: f64) -> u8 {
+    (cov.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// `x.fillRect(px, py, 1, v)` in opaque black on a premultiplied RGBA buffer `w` pixels wide,
+/// as the browser's analytic anti-aliasing covers it: each row the rect overlaps gets that
+/// fraction of black, source-over, so a `v` over 1 also darkens the rows below. NaN, infinite,
+/// zero or negative `v` draws nothing (the dweet's `v` is never negative).
+pub fn ink_column(px: &mut [tiny_skia::PremultipliedColorU8], w: u32, x: u32, y: u32, v: f64) {
+    if !(v.is_finite() && v > 0.0) || x >= w {
+        return;
+    }
+    let rows = px.len() / w as usize;
+    let (top, bottom) = (y as f64, y as f64 + v);
+    let mut row = y as usize;
+    while row < rows && (row as f64) < bottom {
+        let cov = (bottom.min(row as f64 + 1.0) - top.max(row as f64)).clamp(0.0, 1.0);
+        let a = alpha_of(cov) as u32;
+        let p = &mut px[row * w as usize + x as usize];
+        let old = p.alpha() as u32;
+        let na = old + (a * (255 - old) + 127) / 255;
+        // Black ink: premultiplied colour channels scale down with the cover.
+        let keep = 255 - a;
+        let ch = |c: u8| ((c as u32 * keep + 127) / 255) as u8;
+        *p = tiny_skia::PremultipliedColorU8::from_rgba(
+            ch(p.red()),
+            ch(p.green()),
+            ch(p.blue()),
+            na.min(255) as u8,
+        )
+        .unwrap_or(*p);
+        row += 1;
+    }
+}
+
+/// Writes a grey `v` in [0, 1] as black ink of alpha `v` on a cleared pixel (the scaled and
+/// general path: straight into the pixmap, no `fillRect`).
+#[inline]
+pub fn ink(px: &mut tiny_skia::PremultipliedColorU8, v: f64) {
+    let a = alpha_of(v);
+    *px = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a).unwrap_or(*px);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tiny_skia::PremultipliedColorU8 as P;
+
+    #[test]
+    fn js_height_matches_the_expression() {
+        assert!(js_height(0, 1.0).is_nan());
+        assert_eq!(js_height(5, 0.0), f64::INFINITY);
+        assert_eq!(js_height(49 * 4, 4.0), 1.0);
+    }
+
+    #[test]
+    fn tone_defaults_are_the_dweet_curve() {
+        let t = Tone::default();
+        // After 10 s of the dweet: 8320*600 photons; count/t = 49 gives 1, 49/4 gives 0.5.
+        let photons = 8320 * 600;
+        assert!((t.value(490, photons, 1) - 1.0).abs() < 1e-12);
+        assert!((t.value(490 / 4, photons, 1) - 0.5).abs() < 0.01);
+        assert_eq!(t.value(10, 0, 1), 0.0);
+        assert_eq!(t.value(0, 10, 1), 0.0);
+        assert_eq!(t.value(u32::MAX, 1, 15), 1.0);
+        // Four times the cells per area at scale 2: a quarter of the count, same grey.
+        assert_eq!(t.value(100, photons, 2), t.value(400, photons, 1));
+        assert!(Tone::new(0.0, 2.0).is_err() && Tone::new(1.0, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn ink_column_spills_past_one() {
+        let mut px = vec![P::from_rgba(0, 0, 0, 0).unwrap(); 3 * 2];
+        ink_column(&mut px, 2, 1, 0, 1.5);
+        assert_eq!(px[1].alpha(), 255);
+        assert_eq!(px[3].alpha(), 128);
+        assert_eq!(px[5].alpha(), 0);
+        ink_column(&mut px, 2, 1, 1, 0.5); // over half-covered: 128 + 128*127/255
+        assert_eq!(px[3].alpha(), 128 + (128 * 127 + 127) / 255);
+        for bad in [f64::NAN, f64::INFINITY, 0.0, -1.0] {
+            ink_column(&mut px, 2, 0, 0, bad);
+        }
+        assert_eq!(px[0].alpha(), 0);
+    }
+}
