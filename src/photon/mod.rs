@@ -5,6 +5,7 @@
 //! - [`scene`]: the room, block, light and camera, and the dweet's bitwise solid test;
 //! - [`march`]: the kernel, one photon's flight with rattles and absorption;
 //! - [`models`]: how a step is chosen (`dweet`, `cube`, `ideal`);
+//! - [`jsmath`]: V8's `Math.sin`, bit for bit, for the `dweet` model's PRNG;
 //! - [`map`]: the counts, in a dense grid or a hash map;
 //! - [`camera`]: the pixel → cell table, marched once;
 //! - [`tone`]: count → grey → ink;
@@ -25,6 +26,7 @@
 
 pub mod brdf;
 pub mod camera;
+pub mod jsmath;
 pub mod map;
 pub mod march;
 pub mod models;
@@ -148,6 +150,7 @@ pub struct PhotonDweet {
     budget: Option<Duration>,
     rate: f64,
     pool: rayon::ThreadPool,
+    heights: Vec<f64>,
 }
 
 impl PhotonDweet {
@@ -180,6 +183,7 @@ impl PhotonDweet {
             budget: None,
             rate: 0.0,
             pool,
+            heights: Vec::new(),
         })
     }
 
@@ -216,6 +220,17 @@ impl PhotonDweet {
     /// Photons stopped by the step cap so far.
     pub fn capped(&self) -> u64 {
         self.capped
+    }
+
+    /// The `v` of every pixel in the last JavaScript-exact frame (NaN where `fillRect` drew
+    /// nothing); empty if there was none.
+    pub fn js_heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    /// The step the next photon of the `dweet` model starts with (`a`, `b`, `z`).
+    pub fn dweet_step(&self) -> Vec3 {
+        self.dweet.carry
     }
 
     /// Traces `n` more photons with the configured model.
@@ -315,10 +330,13 @@ impl PhotonDweet {
     fn frame_js(&mut self, t: f64, x: &mut Context) {
         let w = self.table.width;
         let px = x.pixels_mut();
+        self.heights.resize(self.table.cells.len(), f64::NAN);
         for i in (0..self.table.cells.len() as u32).rev() {
             self.trace_dweet_with(1, solid_js);
             let count = self.table.cells[i as usize].map_or(0, |c| self.map.get(c));
-            tone::ink_column(px, w, i % w, i / w, tone::js_height(count, t));
+            let v = tone::js_height(count, t);
+            self.heights[i as usize] = v;
+            tone::ink_column(px, w, i % w, i / w, v);
         }
     }
 
