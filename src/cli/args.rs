@@ -30,6 +30,10 @@ pub enum Command {
     Capture(CaptureArgs),
     /// List the dweets with a one-line description each.
     List(ListArgs),
+    /// Measure a photon model's reflectance on one flat surface (the photon dweet's BRDF).
+    ///
+    /// Example: dweet brdf --model dweet --incidence 30 --rattles 1 --photons 1000000 --json
+    Brdf(crate::cli::brdf::BrdfArgs),
 }
 
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).

@@ -5,6 +5,7 @@
 //! Errors print as `dweet: what went wrong: why` and exit 2; a broken pipe exits 0.
 
 pub mod args;
+pub mod brdf;
 
 use crate::registry;
 use anyhow::{Context as _, Result};
@@ -42,6 +43,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Run(a)) => run_window(a),
         Some(Command::Capture(a)) => run_capture(a),
         Some(Command::List(a)) => run_list(a),
+        Some(Command::Brdf(a)) => brdf::run(a),
     }
 }
 

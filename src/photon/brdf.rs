@@ -120,7 +120,7 @@ pub struct BrdfResult {
 
 /// The fraction of a Lambertian (cosine-weighted) hemisphere within 30° of the four diagonals,
 /// by numerical integration (see the test).
-pub const LAMBERT_CORNER_FRACTION: f64 = 0.2786;
+pub const LAMBERT_CORNER_FRACTION: f64 = 0.5775;
 
 /// True when the unit vector `u` is within 30° of a cube diagonal (the nearest diagonal has
 /// the same signs as `u`, so this is |u|₁/√3 ≥ cos 30°).
@@ -256,15 +256,9 @@ pub fn measure(cfg: &BrdfConfig) -> anyhow::Result<BrdfResult> {
                 dweet.t = crate::clock::t_of(i / 8320);
                 shoot(&mut dweet, solid, start, step, limits)
             }
-            ModelKind::Cube => shoot(
-                &mut CubeModel::new(cfg.seed ^ STREAM, i),
-                solid,
-                start,
-                step,
-                limits,
-            ),
+            ModelKind::Cube => shoot(&mut CubeModel::new(cfg.seed, i), solid, start, step, limits),
             ModelKind::Ideal => shoot(
-                &mut IdealModel::new(cfg.seed ^ STREAM, i),
+                &mut IdealModel::new(cfg.seed, i),
                 solid,
                 start,
                 step,
