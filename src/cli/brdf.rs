@@ -206,3 +206,83 @@ where
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::args::{Args, Command};
+    use clap::Parser;
+
+    fn parse(v: &[&str]) -> Result<BrdfArgs, clap::Error> {
+        let mut all = vec!["dweet", "brdf"];
+        all.extend_from_slice(v);
+        Args::try_parse_from(all).map(|a| match a.command {
+            Some(Command::Brdf(b)) => b,
+            other => panic!("brdf expected, got {other:?}"),
+        })
+    }
+
+    #[test]
+    fn flags_and_checks() {
+        let a = parse(&[
+            "--model",
+            "cube",
+            "--incidence",
+            "30",
+            "--rattles",
+            "2",
+            "--photons",
+            "5000",
+            "--normal",
+            "z",
+            "--json",
+        ])
+        .unwrap();
+        let c = a.config().unwrap();
+        assert_eq!(
+            (c.model, c.incidence_deg, c.rattles, c.photons, c.normal),
+            (ModelKind::Cube, 30.0, 2, 5000, 2)
+        );
+        assert!(a.json && a.plot.is_none());
+        let d = parse(&[]).unwrap().config().unwrap();
+        assert_eq!(
+            (d.model, d.rattles, d.photons, d.normal),
+            (ModelKind::Ideal, 1, 1_000_000, 1)
+        );
+        assert!(parse(&["--normal", "w"])
+            .unwrap()
+            .config()
+            .unwrap_err()
+            .to_string()
+            .contains("--normal"));
+        assert!(parse(&["--model", "x"]).unwrap().config().is_err());
+        assert!(parse(&["--photons", "-3"]).is_err());
+        let mut c = parse(&["--incidence", "95"]).unwrap().config().unwrap();
+        assert!(brdf::measure(&c)
+            .unwrap_err()
+            .to_string()
+            .contains("--incidence"));
+        c.incidence_deg = 10.0;
+        c.photons = 2000;
+        let r = brdf::measure(&c).unwrap();
+        let j = serde_json::to_value(&r).unwrap();
+        for k in [
+            "model",
+            "incidence_deg",
+            "rattles",
+            "photons",
+            "absorbed_fraction",
+            "p_below_30",
+            "p_below_60",
+        ] {
+            assert!(j.get(k).is_some(), "{k}");
+        }
+        let mut table = Vec::new();
+        write_table(&mut table, &r).unwrap();
+        assert!(String::from_utf8(table).unwrap().contains("P(ωr<30°)"));
+        let png = std::env::temp_dir().join(format!("dweet-brdf-{}.png", std::process::id()));
+        plot(&r, &png).unwrap();
+        assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+        let _ = std::fs::remove_file(&png);
+    }
+}

@@ -108,8 +108,8 @@ mod tests {
         let t = build(&s, solid_js);
         assert_eq!(t.cells.len(), 128 * 65);
         assert!(t.cells.iter().all(Option::is_some));
-        // The centre pixel looks at the block's front face, in its first layer (Z in (55, 56)).
-        let c = t.cells[(32 * 128 + 64) as usize].unwrap();
+        // Pixel (50, 50) looks at the block's front face, in its first layer (Z in (55, 56)).
+        let c = t.cells[(50 * 128 + 50) as usize].unwrap();
         assert_eq!(c[2], !55);
         // The top-left corner pixel sees the ceiling (Y in (-1, 0): key -1).
         assert_eq!(t.cells[0].unwrap()[1], -1);

@@ -157,7 +157,7 @@ mod tests {
         assert_eq!(px[3].alpha(), 128);
         assert_eq!(px[5].alpha(), 0);
         ink_column(&mut px, 2, 1, 1, 0.5); // over half-covered: 128 + 128*127/255
-        assert_eq!(px[3].alpha(), 128 + (128 * 127 + 127) / 255);
+        assert_eq!(px[3].alpha() as u32, 128 + (128 * 127 + 127) / 255);
         for bad in [f64::NAN, f64::INFINITY, 0.0, -1.0] {
             ink_column(&mut px, 2, 0, 0, bad);
         }
