@@ -10,7 +10,9 @@
 
 use super::Context;
 use crate::color::Color;
-use tiny_skia::{BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform};
+use tiny_skia::{
+    BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform,
+};
 
 /// `globalCompositeOperation`: the 26 operations of the Compositing and Blending spec.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -153,30 +155,117 @@ impl Context {
         color: Color,
         transform: Transform,
     ) {
-        let op = self.state.composite;
-        let alpha = self.state.global_alpha;
-        let Some(pixmap) = self.pixmap.as_mut() else {
-            return;
-        };
         let mut c = color.to_skia();
-        c.apply_opacity(alpha as f32);
+        c.apply_opacity(self.state.global_alpha as f32);
         let mut paint = tiny_skia::Paint::default();
         paint.set_color(c);
         paint.anti_alias = true;
-        if op.clears_outside() {
-            let Some(mut layer) = Pixmap::new(pixmap.width(), pixmap.height()) else {
-                return;
-            };
-            draw(&mut layer, path, &shape, &paint, transform);
-            let pp = PixmapPaint {
-                blend_mode: op.blend_mode(),
-                ..PixmapPaint::default()
-            };
-            pixmap.draw_pixmap(0, 0, layer.as_ref(), &pp, Transform::identity(), None);
-        } else {
+        self.composite_paint(path, shape, paint, transform);
+    }
+
+    /// Paints `path` with a ready-made tiny-skia paint (colour or image shader, with
+    /// `globalAlpha` already folded in) under the current composite operation.
+    ///
+    /// For the operations that clear outside the shape, the shape is drawn on a transparent
+    /// layer the size of its device bounds (plus a margin for anti-aliasing), the layer is
+    /// composited there, and every pixel outside the layer is cleared: the same pixels as
+    /// compositing a canvas-sized layer, since all five of those operations give transparent
+    /// black where the source is transparent.
+    pub(crate) fn composite_paint(
+        &mut self,
+        path: &Path,
+        shape: Shape<'_>,
+        mut paint: tiny_skia::Paint<'_>,
+        transform: Transform,
+    ) {
+        let op = self.state.composite;
+        let Some(pixmap) = self.pixmap.as_mut() else {
+            return;
+        };
+        if !op.clears_outside() {
             paint.blend_mode = op.blend_mode();
             draw(pixmap, path, &shape, &paint, transform);
+            return;
         }
+        let (w, h) = (pixmap.width(), pixmap.height());
+        let Some((x0, y0, x1, y1)) = device_bounds(path, &shape, transform, w, h) else {
+            pixmap.fill(tiny_skia::Color::TRANSPARENT);
+            return;
+        };
+        let Some(mut layer) = Pixmap::new(x1 - x0, y1 - y0) else {
+            return;
+        };
+        let ts = transform.post_translate(-(x0 as f32), -(y0 as f32));
+        draw(&mut layer, path, &shape, &paint, ts);
+        let pp = PixmapPaint {
+            blend_mode: op.blend_mode(),
+            ..PixmapPaint::default()
+        };
+        pixmap.draw_pixmap(
+            x0 as i32,
+            y0 as i32,
+            layer.as_ref(),
+            &pp,
+            Transform::identity(),
+            None,
+        );
+        clear_outside(pixmap, (x0, y0, x1, y1));
+    }
+}
+
+/// Extra pixels around a shape's bounds: anti-aliasing reaches one pixel past the geometry.
+const LAYER_MARGIN: f32 = 2.0;
+
+/// The device-pixel box `(x0, y0, x1, y1)` that holds every pixel the shape can touch, clipped
+/// to the canvas; `None` when it misses the canvas.
+fn device_bounds(
+    path: &Path,
+    shape: &Shape<'_>,
+    ts: Transform,
+    w: u32,
+    h: u32,
+) -> Option<(u32, u32, u32, u32)> {
+    let b = path.bounds();
+    let mut pts = [
+        tiny_skia::Point::from_xy(b.left(), b.top()),
+        tiny_skia::Point::from_xy(b.right(), b.top()),
+        tiny_skia::Point::from_xy(b.right(), b.bottom()),
+        tiny_skia::Point::from_xy(b.left(), b.bottom()),
+    ];
+    ts.map_points(&mut pts);
+    let mut pad = LAYER_MARGIN;
+    if let Shape::Stroke(s) = shape {
+        // Joins reach miter_limit * width / 2 past the line, square caps width * sqrt(2) / 2;
+        // the Frobenius norm bounds how far the transform stretches that.
+        let stretch = (ts.sx * ts.sx + ts.kx * ts.kx + ts.ky * ts.ky + ts.sy * ts.sy).sqrt();
+        pad += s.width * 0.5 * s.miter_limit.max(std::f32::consts::SQRT_2) * stretch;
+    }
+    let l = pts.iter().map(|p| p.x).fold(f32::INFINITY, f32::min) - pad;
+    let t = pts.iter().map(|p| p.y).fold(f32::INFINITY, f32::min) - pad;
+    let r = pts.iter().map(|p| p.x).fold(f32::NEG_INFINITY, f32::max) + pad;
+    let btm = pts.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max) + pad;
+    if !(l.is_finite() && t.is_finite() && r.is_finite() && btm.is_finite()) {
+        return Some((0, 0, w, h));
+    }
+    let x0 = l.floor().clamp(0.0, w as f32) as u32;
+    let y0 = t.floor().clamp(0.0, h as f32) as u32;
+    let x1 = r.ceil().clamp(0.0, w as f32) as u32;
+    let y1 = btm.ceil().clamp(0.0, h as f32) as u32;
+    (x0 < x1 && y0 < y1).then_some((x0, y0, x1, y1))
+}
+
+/// Makes every pixel outside the box transparent.
+fn clear_outside(p: &mut Pixmap, (x0, y0, x1, y1): (u32, u32, u32, u32)) {
+    let stride = p.width() as usize;
+    let h = p.height() as usize;
+    let (x0, y0, x1, y1) = (x0 as usize, y0 as usize, x1 as usize, y1 as usize);
+    let px = p.pixels_mut();
+    let clear = tiny_skia::PremultipliedColorU8::TRANSPARENT;
+    px[..y0 * stride].fill(clear);
+    px[y1 * stride..h * stride].fill(clear);
+    for row in y0..y1 {
+        px[row * stride..row * stride + x0].fill(clear);
+        px[row * stride + x1..(row + 1) * stride].fill(clear);
     }
 }
 

@@ -1,10 +1,18 @@
-//! Pixels in and out: `drawImage` of the canvas onto itself, and `getImageData`/`putImageData`.
+//! Pixels in and out: `getImageData` and `putImageData` (`drawImage` is in [`super::draw_image`];
+//! [`Context::pixels_mut`] is the direct pixel buffer).
 //!
 //! `ImageData` holds straight (non-premultiplied) RGBA bytes, as in the browser; the canvas
-//! stores premultiplied pixels, so a round trip through `getImageData` and `putImageData`
-//! loses precision at low alpha exactly as it does in the browser.
+//! stores premultiplied pixels, so `putImageData` then `getImageData` loses precision at low
+//! alpha exactly as it does in the browser, while `getImageData` then `putImageData` gives back
+//! the same premultiplied pixels.
+//!
+//! Unlike the drawing calls, these take WebIDL `long` arguments, not `unrestricted double`:
+//! each number is truncated toward zero and wrapped to 32 bits (JavaScript's ToInt32), and NaN
+//! and the infinities become 0. So `putImageData(d, NaN, 0)` writes at `(0, 0)`, as in the
+//! browser, rather than being ignored.
 
 use super::Context;
+use crate::color::to_int32;
 
 /// `ImageData`: a width, a height and straight RGBA bytes, row-major.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -19,14 +27,23 @@ pub struct ImageData {
 
 impl Context {
     /// `x.getImageData(sx, sy, sw, sh)`: straight RGBA of a canvas area; pixels outside the
-    /// canvas are transparent black. `None` for a zero or non-finite size (the browser throws).
+    /// canvas are transparent black. A negative size extends left/up, as in Chrome.
+    ///
+    /// The arguments are `long`s (see the module doc). `None` where the browser throws: a size
+    /// that converts to 0 (`IndexSizeError`), or an area past [`super::MAX_AREA`] (a range error).
     pub fn get_image_data(&self, sx: f64, sy: f64, sw: f64, sh: f64) -> Option<ImageData> {
-        if !super::finite(&[sx, sy, sw, sh]) || sw.abs() < 1.0 || sh.abs() < 1.0 {
+        let (sx, sy, sw, sh) = (
+            to_int32(sx) as i64,
+            to_int32(sy) as i64,
+            to_int32(sw) as i64,
+            to_int32(sh) as i64,
+        );
+        if sw == 0 || sh == 0 {
             return None;
         }
-        let (x0, w) = if sw < 0.0 { (sx + sw, -sw) } else { (sx, sw) };
-        let (y0, h) = if sh < 0.0 { (sy + sh, -sh) } else { (sy, sh) };
-        let (x0, y0, w, h) = (x0.floor() as i64, y0.floor() as i64, w as u64, h as u64);
+        let (x0, w) = if sw < 0 { (sx + sw, -sw) } else { (sx, sw) };
+        let (y0, h) = if sh < 0 { (sy + sh, -sh) } else { (sy, sh) };
+        let (w, h) = (w as u64, h as u64);
         if w * h > super::MAX_AREA {
             return None;
         }
@@ -54,16 +71,17 @@ impl Context {
         })
     }
 
-    /// `x.putImageData(img, dx, dy)`: writes the pixels as they are (no blending, no transform).
+    /// `x.putImageData(img, dx, dy)`: writes the pixels as they are, premultiplied (no
+    /// blending, no transform, no `globalAlpha`); pixels falling outside the canvas are
+    /// dropped. `dx`, `dy` are `long`s (see the module doc). An `ImageData` whose buffer does
+    /// not hold `width*height*4` bytes is ignored.
     pub fn put_image_data(&mut self, img: &ImageData, dx: f64, dy: f64) {
-        if !super::finite(&[dx, dy])
-            || img.data.len() != (img.width as usize * img.height as usize * 4)
-        {
+        if img.data.len() != (img.width as usize * img.height as usize * 4) {
             return;
         }
         let Some(p) = self.pixmap_mut() else { return };
         let (pw, ph) = (p.width() as i64, p.height() as i64);
-        let (dx, dy) = (dx.trunc() as i64, dy.trunc() as i64);
+        let (dx, dy) = (to_int32(dx) as i64, to_int32(dy) as i64);
         let stride = pw as usize;
         let pixels = p.pixels_mut();
         for j in 0..img.height as i64 {

@@ -9,14 +9,18 @@
 //! - [`state`]: the drawing state that `save`/`restore` keep (styles, alpha, composite, lines, transform);
 //! - [`rect`]: `fillRect`, `clearRect`, `strokeRect`, with the fast path for aligned opaque rects;
 //! - [`path`]: the current path (`beginPath` … `fill`/`stroke`);
+//! - [`arc`]: `arc` and `ellipse`, added to the current path;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
-//! - [`image`]: `drawImage` of the canvas onto itself and `getImageData`/`putImageData`;
+//! - [`draw_image`]: `drawImage` of the canvas onto itself;
+//! - [`image`]: `getImageData`/`putImageData`;
 //! - [`style`]: the canvas element's CSS (`background`, `filter`), applied only at display time.
 //!
 //! Every method that takes numbers ignores the call when one of them is NaN or infinite, as the
 //! HTML canvas specification says; none of them panics.
 
+pub mod arc;
 pub mod composite;
+pub mod draw_image;
 pub mod image;
 pub mod path;
 pub mod rect;

@@ -40,6 +40,37 @@ pub struct PathState {
     pub(crate) start: Option<(f64, f64)>,
 }
 
+impl PathState {
+    /// Starts a subpath at a canvas-space point.
+    pub(crate) fn device_move_to(&mut self, (x, y): (f64, f64)) {
+        self.builder.move_to(x as f32, y as f32);
+        self.current = Some((x, y));
+        self.start = Some((x, y));
+    }
+
+    /// A line to a canvas-space point; a `moveTo` when there is no current point.
+    pub(crate) fn device_line_to(&mut self, (x, y): (f64, f64)) {
+        if self.current.is_none() {
+            return self.device_move_to((x, y));
+        }
+        self.builder.line_to(x as f32, y as f32);
+        self.current = Some((x, y));
+    }
+
+    /// A cubic Bézier from the current point (which must exist) to `p3`, in canvas space.
+    pub(crate) fn device_cubic_to(&mut self, p1: (f64, f64), p2: (f64, f64), p3: (f64, f64)) {
+        self.builder.cubic_to(
+            p1.0 as f32,
+            p1.1 as f32,
+            p2.0 as f32,
+            p2.1 as f32,
+            p3.0 as f32,
+            p3.1 as f32,
+        );
+        self.current = Some(p3);
+    }
+}
+
 impl DrawState {
     /// The line style as a tiny-skia stroke.
     pub fn to_stroke(&self) -> Stroke {
@@ -67,31 +98,27 @@ impl Context {
         self.path = PathState::default();
     }
 
-    /// `x.moveTo(x, y)`: starts a new subpath.
+    /// `x.moveTo(x, y)`: starts a new subpath. Non-finite arguments: ignored.
     pub fn move_to(&mut self, x: f64, y: f64) {
         if !finite(&[x, y]) {
             return;
         }
-        let (dx, dy) = self.state.transform.apply(x, y);
-        self.path.builder.move_to(dx as f32, dy as f32);
-        self.path.current = Some((dx, dy));
-        self.path.start = Some((dx, dy));
+        let p = self.state.transform.apply(x, y);
+        self.path.device_move_to(p);
     }
 
     /// `x.lineTo(x, y)`: a line from the current point; on an empty path, a `moveTo`.
+    /// Non-finite arguments: ignored.
     pub fn line_to(&mut self, x: f64, y: f64) {
         if !finite(&[x, y]) {
             return;
         }
-        if self.path.current.is_none() {
-            return self.move_to(x, y);
-        }
-        let (dx, dy) = self.state.transform.apply(x, y);
-        self.path.builder.line_to(dx as f32, dy as f32);
-        self.path.current = Some((dx, dy));
+        let p = self.state.transform.apply(x, y);
+        self.path.device_line_to(p);
     }
 
     /// `x.closePath()`: closes the current subpath; the next point starts from its start.
+    /// Does nothing on an empty path.
     pub fn close_path(&mut self) {
         if self.path.current.is_some() {
             self.path.builder.close();
@@ -99,9 +126,10 @@ impl Context {
         }
     }
 
-    /// `x.rect(x, y, w, h)`: adds a closed rectangle subpath.
+    /// `x.rect(x, y, w, h)`: adds a closed rectangle subpath, then a new subpath at `(x, y)`.
+    /// Non-finite arguments, or a transform that cannot be inverted: ignored (as Chrome).
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
-        if !finite(&[x, y, w, h]) {
+        if !finite(&[x, y, w, h]) || !self.state.transform.is_invertible() {
             return;
         }
         self.move_to(x, y);

@@ -2,16 +2,18 @@
 //!
 //! `fillRect` has a fast path: when the rectangle lands on whole pixels (integer coordinates under
 //! an integer translation), the colour is opaque, `globalAlpha` is 1 and the operation is
-//! `source-over` or `copy` within the rectangle, every covered pixel simply becomes the colour, so
-//! it is written straight into the pixel buffer. Its result is bit-identical to the general path
-//! (tested), and it is measured in `benches/fill_rect.rs`.
+//! `source-over` or `copy`, every covered pixel simply becomes the colour (and, for `copy`,
+//! every other pixel becomes transparent), so it is written straight into the pixel buffer. Its
+//! result is bit-identical to the general path (tested in `tests/integration/rects.rs`), and the
+//! two are measured against each other in `benches/fill_rect.rs`.
 
 use super::composite::Shape;
 use super::{finite, CompositeOp, Context};
 use tiny_skia::{FillRule, PathBuilder, Rect, Stroke};
 
 impl Context {
-    /// `x.fillRect(x, y, w, h)`. Negative sizes extend left/up; zero or non-finite arguments draw nothing.
+    /// `x.fillRect(x, y, w, h)`. Negative sizes extend left/up; a zero size or a non-finite
+    /// argument draws nothing (the spec's early return).
     pub fn fill_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
         if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
             return;
@@ -42,8 +44,10 @@ impl Context {
     fn fill_rect_fast(&mut self, x: f64, y: f64, w: f64, h: f64) -> bool {
         let st = &self.state;
         let color = st.fill.color();
-        let op_ok =
-            st.composite == CompositeOp::SourceOver && color.a == 255 && st.global_alpha == 1.0;
+        let op = st.composite;
+        let op_ok = matches!(op, CompositeOp::SourceOver | CompositeOp::Copy)
+            && color.a == 255
+            && st.global_alpha == 1.0;
         if !op_ok || !st.transform.is_integer_translate() {
             return false;
         }
@@ -57,6 +61,9 @@ impl Context {
         let Some(p) = self.pixmap.as_mut() else {
             return true;
         };
+        if op == CompositeOp::Copy {
+            p.fill(tiny_skia::Color::TRANSPARENT);
+        }
         if x0 >= x1 || y0 >= y1 {
             return true;
         }
@@ -92,8 +99,10 @@ impl Context {
         p.fill_path(&path, &paint, FillRule::Winding, ts.to_skia(), None);
     }
 
-    /// `x.strokeRect(x, y, w, h)` with the current line style. A rect with one zero side
-    /// strokes as a line; with both zero, nothing.
+    /// `x.strokeRect(x, y, w, h)` with the current line style, under the current transform.
+    /// As the spec says, a rect with one zero side strokes as a single open line from `(x, y)`
+    /// to `(x+w, y+h)` (so it gets the line caps); with both zero, nothing. Non-finite
+    /// arguments: ignored.
     pub fn stroke_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
         if !finite(&[x, y, w, h]) || (w == 0.0 && h == 0.0) {
             return;
@@ -104,10 +113,14 @@ impl Context {
         }
         let mut pb = PathBuilder::new();
         pb.move_to(x as f32, y as f32);
-        pb.line_to((x + w) as f32, y as f32);
-        pb.line_to((x + w) as f32, (y + h) as f32);
-        pb.line_to(x as f32, (y + h) as f32);
-        pb.close();
+        if w == 0.0 || h == 0.0 {
+            pb.line_to((x + w) as f32, (y + h) as f32);
+        } else {
+            pb.line_to((x + w) as f32, y as f32);
+            pb.line_to((x + w) as f32, (y + h) as f32);
+            pb.line_to(x as f32, (y + h) as f32);
+            pb.close();
+        }
         let Some(path) = pb.finish() else { return };
         let stroke: Stroke = self.state.to_stroke();
         let color = self.state.stroke.color();

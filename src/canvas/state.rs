@@ -186,6 +186,8 @@ pub struct DrawState {
     pub miter_limit: f64,
     /// The current transform. Default: identity.
     pub transform: Matrix,
+    /// `imageSmoothingEnabled`: bilinear sampling in `drawImage`. Default: true.
+    pub image_smoothing: bool,
 }
 
 impl Default for DrawState {
@@ -200,6 +202,7 @@ impl Default for DrawState {
             line_join: LineJoin::Miter,
             miter_limit: 10.0,
             transform: Matrix::IDENTITY,
+            image_smoothing: true,
         }
     }
 }
