@@ -44,6 +44,12 @@ pub fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
     );
 }
 
+/// The largest error of tiny-skia's anti-aliasing on one pixel: it supersamples 4 scanlines per
+/// pixel with span ends rounded to quarter pixels, so an edge pixel can be off by 1/8 (a 45°
+/// edge gives 160 where the exact coverage is 127.5; Chrome's analytic AA gives 128). Plus
+/// [`exact_cov`]'s own 1/64 and a rounding step.
+pub const AA_TOL: f64 = 0.125 + 1.0 / 64.0 + 2.0 / 255.0;
+
 /// The fraction of the pixel square `(i, j)` for which `inside` holds, by 64x64 point sampling:
 /// the exact coverage an ideal anti-aliaser gives, to about 1/64.
 pub fn exact_cov(i: u32, j: u32, inside: impl Fn(f64, f64) -> bool) -> f64 {
