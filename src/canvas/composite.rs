@@ -6,9 +6,12 @@
 //! destination as it is, so tiny-skia can blend the shape directly. For `source-in`,
 //! `source-out`, `destination-in`, `destination-atop` and `copy` it does not: those clear the
 //! canvas outside the shape, which tiny-skia's direct blending would leave alone. For them the
-//! shape is drawn onto a transparent layer, and the layer is composited over the whole canvas.
+//! shape is drawn onto a transparent layer the size of its bounds, the layer is composited
+//! there, and the rest of the canvas is cleared. The four non-separable modes (`hue`,
+//! `saturation`, `color`, `luminosity`) also go through a layer, blended by `blend.rs`
+//! because tiny-skia gets their clipping wrong.
 
-use super::Context;
+use super::{blend, Context};
 use crate::color::Color;
 use tiny_skia::{
     BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform,
@@ -182,14 +185,18 @@ impl Context {
         let Some(pixmap) = self.pixmap.as_mut() else {
             return;
         };
-        if !op.clears_outside() {
+        let non_separable = blend::is_non_separable(op);
+        if !op.clears_outside() && !non_separable {
             paint.blend_mode = op.blend_mode();
             draw(pixmap, path, &shape, &paint, transform);
             return;
         }
         let (w, h) = (pixmap.width(), pixmap.height());
-        let Some((x0, y0, x1, y1)) = device_bounds(path, &shape, transform, w, h) else {
-            pixmap.fill(tiny_skia::Color::TRANSPARENT);
+        let bounds = device_bounds(path, &shape, transform, w, h);
+        let Some((x0, y0, x1, y1)) = bounds else {
+            if op.clears_outside() {
+                pixmap.fill(tiny_skia::Color::TRANSPARENT);
+            }
             return;
         };
         let Some(mut layer) = Pixmap::new(x1 - x0, y1 - y0) else {
@@ -197,6 +204,10 @@ impl Context {
         };
         let ts = transform.post_translate(-(x0 as f32), -(y0 as f32));
         draw(&mut layer, path, &shape, &paint, ts);
+        if non_separable {
+            blend::blend_layer(pixmap, &layer, x0, y0, op);
+            return;
+        }
         let pp = PixmapPaint {
             blend_mode: op.blend_mode(),
             ..PixmapPaint::default()

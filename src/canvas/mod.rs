@@ -19,6 +19,7 @@
 //! HTML canvas specification says; none of them panics.
 
 pub mod arc;
+mod blend;
 pub mod composite;
 pub mod draw_image;
 pub mod image;
