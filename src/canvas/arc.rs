@@ -79,7 +79,16 @@ impl Context {
     /// Adds the arc from `start` to `end` (already normalised) of the unit circle mapped by
     /// the current transform * translate(x, y) * rotate(rotation) * scale(rx, ry).
     #[allow(clippy::too_many_arguments)]
-    fn add_ellipse(&mut self, x: f64, y: f64, rx: f64, ry: f64, rotation: f64, start: f32, end: f32) {
+    fn add_ellipse(
+        &mut self,
+        x: f64,
+        y: f64,
+        rx: f64,
+        ry: f64,
+        rotation: f64,
+        start: f32,
+        end: f32,
+    ) {
         let m = ellipse_matrix(&self.state.transform, x, y, rx, ry, rotation);
         let (start, end) = (start as f64, end as f64);
         let n = ((end - start).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
@@ -190,7 +199,10 @@ mod tests {
         assert_eq!(s, PI);
         assert!((e - 2.0 * PI).abs() < 1e-6);
         let (s, e) = sweep(0.0, PI / 2.0, true);
-        assert!((s - 0.0).abs() < 1e-6 && (e + 1.5 * PI).abs() < 1e-5, "{s} {e}");
+        assert!(
+            (s - 0.0).abs() < 1e-6 && (e + 1.5 * PI).abs() < 1e-5,
+            "{s} {e}"
+        );
         // The start angle is reduced to 0..2π and the end moves with it.
         let (s, e) = sweep(-PI / 2.0, 0.0, false);
         assert!((s - 1.5 * PI).abs() < 1e-6 && (e - 2.0 * PI).abs() < 1e-6);

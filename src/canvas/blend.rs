@@ -129,7 +129,10 @@ mod tests {
         // Opaque colour onto grey: the grey's luminosity with the source's hue and saturation.
         let grey = [0.5, 0.5, 0.5, 1.0];
         let out = blend(CompositeOp::Color, [1.0, 0.0, 0.0, 1.0], grey);
-        assert!((lum([out[0], out[1], out[2]]) - 0.5).abs() < 1e-4, "{out:?}");
+        assert!(
+            (lum([out[0], out[1], out[2]]) - 0.5).abs() < 1e-4,
+            "{out:?}"
+        );
         assert!(out[0] > out[1] && (out[1] - out[2]).abs() < 1e-6);
     }
 }

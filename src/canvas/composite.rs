@@ -13,9 +13,7 @@
 
 use super::{blend, Context};
 use crate::color::Color;
-use tiny_skia::{
-    BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform,
-};
+use tiny_skia::{BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform};
 
 /// `globalCompositeOperation`: the 26 operations of the Compositing and Blending spec.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

@@ -172,11 +172,18 @@ mod tests {
     #[test]
     fn source_clipping_shrinks_the_destination_in_proportion() {
         // Half of the source lies left of the canvas: the left half of the destination goes.
-        let (s, d) = clip_to_image((-10.0, 0.0, 20.0, 10.0), (0.0, 0.0, 40.0, 20.0), 100.0, 100.0)
-            .unwrap();
+        let (s, d) = clip_to_image(
+            (-10.0, 0.0, 20.0, 10.0),
+            (0.0, 0.0, 40.0, 20.0),
+            100.0,
+            100.0,
+        )
+        .unwrap();
         assert_eq!(s, (0.0, 0.0, 10.0, 10.0));
         assert_eq!(d, (20.0, 0.0, 20.0, 20.0));
-        assert!(clip_to_image((200.0, 0.0, 5.0, 5.0), (0.0, 0.0, 5.0, 5.0), 100.0, 100.0).is_none());
+        assert!(
+            clip_to_image((200.0, 0.0, 5.0, 5.0), (0.0, 0.0, 5.0, 5.0), 100.0, 100.0).is_none()
+        );
         assert_eq!(normalize(10.0, 10.0, -4.0, -2.0), (6.0, 8.0, 4.0, 2.0));
     }
 

@@ -24,7 +24,9 @@ fn full_circle_area_and_edges() {
     let mut worst: f64 = 0.0;
     for j in 15..86 {
         for i in 15..86 {
-            let want = exact_cov(i, j, |u, v| (u - 50.0).powi(2) + (v - 50.0).powi(2) <= 900.0);
+            let want = exact_cov(i, j, |u, v| {
+                (u - 50.0).powi(2) + (v - 50.0).powi(2) <= 900.0
+            });
             let got = x.pixmap().unwrap().pixel(i, j).unwrap().alpha() as f64 / 255.0;
             worst = worst.max((got - want).abs());
         }
@@ -38,8 +40,18 @@ fn sweeps_past_two_pi_are_the_whole_circle() {
     assert_eq!(bytes(&disc(30.0, 0.0, 7.0, false)), full);
     assert_eq!(bytes(&disc(30.0, 0.0, 100.0, false)), full);
     // Chrome: arc(0, 2π, anticlockwise) is the whole circle too.
-    assert_rel(area(&disc(30.0, 0.0, TAU, true)), PI * 900.0, 0.005, "ccw full");
-    assert_rel(area(&disc(30.0, 0.0, -7.0, true)), PI * 900.0, 0.005, "ccw past 2π");
+    assert_rel(
+        area(&disc(30.0, 0.0, TAU, true)),
+        PI * 900.0,
+        0.005,
+        "ccw full",
+    );
+    assert_rel(
+        area(&disc(30.0, 0.0, -7.0, true)),
+        PI * 900.0,
+        0.005,
+        "ccw past 2π",
+    );
 }
 
 #[test]
@@ -57,7 +69,12 @@ fn half_circles_go_the_right_way() {
     // Anticlockwise from 0 to π/2 is three quarters of the circle; fill closes it with the
     // chord, which adds the triangle (centre, start, end) of area r²/2.
     let three_quarters = PI * 900.0 * 0.75 + 450.0;
-    assert_rel(area(&disc(30.0, 0.0, FRAC_PI_2, true)), three_quarters, 0.005, "3/4");
+    assert_rel(
+        area(&disc(30.0, 0.0, FRAC_PI_2, true)),
+        three_quarters,
+        0.005,
+        "3/4",
+    );
 }
 
 #[test]
@@ -79,7 +96,11 @@ fn ellipses_and_rotation() {
     z.ellipse(50.0, 50.0, 40.0, 20.0, FRAC_PI_2, 0.0, PI, false);
     z.fill();
     assert_rel(area(&z), PI * 400.0, 0.005, "half rotated ellipse");
-    assert_eq!(px(&z, 40, 50), [0, 0, 0, 255], "the left half, after a quarter turn");
+    assert_eq!(
+        px(&z, 40, 50),
+        [0, 0, 0, 255],
+        "the left half, after a quarter turn"
+    );
     assert_eq!(px(&z, 60, 50), [0; 4]);
 }
 
@@ -90,7 +111,11 @@ fn a_line_joins_the_current_point_to_the_arc() {
     x.move_to(10.0, 10.0);
     x.arc(50.0, 50.0, 20.0, 0.0, FRAC_PI_2, false); // starts at (70, 50)
     x.stroke();
-    assert_eq!(px(&x, 40, 30)[3], 255, "on the joining line (10,10)-(70,50)");
+    assert_eq!(
+        px(&x, 40, 30)[3],
+        255,
+        "on the joining line (10,10)-(70,50)"
+    );
     // On an empty path the arc starts a new subpath: no line from anywhere.
     let mut y = Context::with_size(100, 100);
     y.set_line_width(4.0);

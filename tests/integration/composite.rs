@@ -192,7 +192,13 @@ fn all_26_operations_match_the_spec_inside_and_outside() {
         .collect();
     assert_eq!(
         clearing,
-        ["source-in", "source-out", "destination-in", "destination-atop", "copy"]
+        [
+            "source-in",
+            "source-out",
+            "destination-in",
+            "destination-atop",
+            "copy"
+        ]
     );
 }
 
@@ -208,7 +214,13 @@ fn over_red(op: &str, draw: impl Fn(&mut Context)) -> Context {
 
 #[test]
 fn clear_outside_modes_clear_around_paths_strokes_and_images() {
-    for op in ["source-in", "source-out", "destination-in", "destination-atop", "copy"] {
+    for op in [
+        "source-in",
+        "source-out",
+        "destination-in",
+        "destination-atop",
+        "copy",
+    ] {
         let disc = over_red(op, |x| {
             x.set_fill_style("#00f");
             x.arc(32.0, 32.0, 10.0, 0.0, 7.0, false);
@@ -222,18 +234,32 @@ fn clear_outside_modes_clear_around_paths_strokes_and_images() {
             x.stroke();
         });
         let image = over_red(op, |x| x.draw_image_scaled(20.0, 20.0, 8.0, 8.0));
-        for (what, x, inside) in [("fill", &disc, (32, 32)), ("stroke", &stroke, (32, 32)), ("image", &image, (24, 24))] {
+        for (what, x, inside) in [
+            ("fill", &disc, (32, 32)),
+            ("stroke", &stroke, (32, 32)),
+            ("image", &image, (24, 24)),
+        ] {
             for (i, j) in [(0, 0), (63, 63), (2, 40), (60, 5), (32, 2), (32, 61)] {
                 assert_eq!(px(x, i, j), [0; 4], "{op} {what}: ({i},{j}) is cleared");
             }
             let p = px(x, inside.0, inside.1);
             let want = match op {
                 "source-in" => [0, 0, 255, 255],
-                "copy" => if what == "image" { [255, 0, 0, 255] } else { [0, 0, 255, 255] },
+                "copy" => {
+                    if what == "image" {
+                        [255, 0, 0, 255]
+                    } else {
+                        [0, 0, 255, 255]
+                    }
+                }
                 "destination-in" | "destination-atop" => [255, 0, 0, 255],
                 _ => [0; 4], // source-out on an opaque canvas
             };
-            let want = if what == "image" && op == "source-in" { [255, 0, 0, 255] } else { want };
+            let want = if what == "image" && op == "source-in" {
+                [255, 0, 0, 255]
+            } else {
+                want
+            };
             assert_eq!(p, want, "{op} {what} inside");
         }
     }
@@ -272,7 +298,14 @@ fn bounded_layer_equals_a_canvas_sized_layer() {
             blend_mode: CompositeOp::from_name(op).unwrap().blend_mode(),
             ..Default::default()
         };
-        want.draw_pixmap(0, 0, layer.pixmap().unwrap().as_ref(), &pp, tiny_skia::Transform::identity(), None);
+        want.draw_pixmap(
+            0,
+            0,
+            layer.pixmap().unwrap().as_ref(),
+            &pp,
+            tiny_skia::Transform::identity(),
+            None,
+        );
         assert_eq!(bytes(&x), want.data().to_vec(), "{op}");
     }
 }

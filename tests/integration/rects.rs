@@ -45,10 +45,26 @@ fn fractional_rects_cover_their_area() {
     assert_eq!(px(&x, 5, 5), [0, 0, 0, 255], "interior is exact");
     assert_eq!(px(&x, 0, 5), [0; 4]);
     assert_eq!(px(&x, 12, 5), [0; 4]);
-    assert!((cov(&x, 1, 5) - 0.75).abs() < 0.02, "left edge {}", cov(&x, 1, 5));
-    assert!((cov(&x, 11, 5) - 0.75).abs() < 0.02, "right edge {}", cov(&x, 11, 5));
-    assert!((cov(&x, 5, 2) - 0.5).abs() < 0.02, "top edge {}", cov(&x, 5, 2));
-    assert!((cov(&x, 5, 10) - 0.25).abs() < 0.02, "bottom edge {}", cov(&x, 5, 10));
+    assert!(
+        (cov(&x, 1, 5) - 0.75).abs() < 0.02,
+        "left edge {}",
+        cov(&x, 1, 5)
+    );
+    assert!(
+        (cov(&x, 11, 5) - 0.75).abs() < 0.02,
+        "right edge {}",
+        cov(&x, 11, 5)
+    );
+    assert!(
+        (cov(&x, 5, 2) - 0.5).abs() < 0.02,
+        "top edge {}",
+        cov(&x, 5, 2)
+    );
+    assert!(
+        (cov(&x, 5, 10) - 0.25).abs() < 0.02,
+        "bottom edge {}",
+        cov(&x, 5, 10)
+    );
     assert_rel(area(&x), 10.5 * 7.75, 0.005, "area");
 }
 
@@ -74,7 +90,16 @@ fn stroke_rect_straddles_the_edges() {
     let mut x = Context::with_size(40, 30);
     x.set_line_width(2.0);
     x.stroke_rect(10.0, 10.0, 20.0, 10.0);
-    for (i, j) in [(9, 15), (10, 15), (29, 15), (30, 15), (15, 9), (15, 10), (9, 9), (30, 20)] {
+    for (i, j) in [
+        (9, 15),
+        (10, 15),
+        (29, 15),
+        (30, 15),
+        (15, 9),
+        (15, 10),
+        (9, 9),
+        (30, 20),
+    ] {
         assert_eq!(px(&x, i, j), [0, 0, 0, 255], "({i},{j}) on the line");
     }
     for (i, j) in [(8, 15), (11, 15), (15, 11), (15, 15), (8, 8), (31, 21)] {
@@ -165,7 +190,11 @@ fn default_dweet_bars_are_where_they_must_be() {
             // Fully covered columns: exact black, rows 400..600 exactly.
             for c in x0.ceil() as u32..x1.floor() as u32 {
                 for row in [400, 500, 599] {
-                    assert_eq!(px(x, c, row), [0, 0, 0, 255], "frame {frame} bar {i} ({c},{row})");
+                    assert_eq!(
+                        px(x, c, row),
+                        [0, 0, 0, 255],
+                        "frame {frame} bar {i} ({c},{row})"
+                    );
                 }
                 assert_eq!(px(x, c, 399), [0; 4], "frame {frame} bar {i} above");
                 assert_eq!(px(x, c, 600), [0; 4], "frame {frame} bar {i} below");
@@ -178,14 +207,26 @@ fn default_dweet_bars_are_where_they_must_be() {
                 let (l, r) = (x0.floor() as u32, x1.floor() as u32);
                 let want_l = x0.ceil() - x0;
                 let want_r = x1 - x1.floor();
-                assert!((cov(x, l, 500) - want_l).abs() < 0.02, "left edge {} vs {want_l}", cov(x, l, 500));
-                assert!((cov(x, r, 500) - want_r).abs() < 0.02, "right edge {} vs {want_r}", cov(x, r, 500));
+                assert!(
+                    (cov(x, l, 500) - want_l).abs() < 0.02,
+                    "left edge {} vs {want_l}",
+                    cov(x, l, 500)
+                );
+                assert!(
+                    (cov(x, r, 500) - want_r).abs() < 0.02,
+                    "right edge {} vs {want_r}",
+                    cov(x, r, 500)
+                );
             }
         }
         assert_rel(area(x), painted, 0.001, "total bar area");
         if frame == 0 {
             assert_eq!(px(x, 400, 400), [0, 0, 0, 255]);
-            assert_eq!(px(x, 450, 400), [0; 4], "frame 0 is pixel-aligned: bar 0 is 400..450");
+            assert_eq!(
+                px(x, 450, 400),
+                [0; 4],
+                "frame 0 is pixel-aligned: bar 0 is 400..450"
+            );
         }
     }
 }

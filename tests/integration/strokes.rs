@@ -31,7 +31,11 @@ fn line_width_and_caps() {
 
     let square = line("square");
     assert_eq!(px(&square, 0, 10), [0, 0, 0, 255], "square cap reaches x=0");
-    assert_eq!(px(&square, 31, 8), [0, 0, 0, 255], "square cap reaches x=32");
+    assert_eq!(
+        px(&square, 31, 8),
+        [0, 0, 0, 255],
+        "square cap reaches x=32"
+    );
     assert_rel(area(&square), 32.0 * 4.0, 1e-9, "square area");
 
     let round = line("round");
@@ -40,7 +44,10 @@ fn line_width_and_caps() {
     // The cap's pixels are covered as the half disc of radius 2 around (2, 10) covers them.
     for (i, j) in [(0, 8), (0, 9), (1, 8), (0, 10), (0, 11)] {
         let want = exact_cov(i, j, |u, v| (u - 2.0).powi(2) + (v - 10.0).powi(2) <= 4.0);
-        assert!((cov(&round, i, j) - want).abs() <= AA_TOL, "({i},{j}) vs {want}");
+        assert!(
+            (cov(&round, i, j) - want).abs() <= AA_TOL,
+            "({i},{j}) vs {want}"
+        );
     }
 }
 
@@ -58,15 +65,29 @@ fn corner(join: &str) -> Context {
 #[test]
 fn line_joins() {
     let miter = corner("miter");
-    assert_eq!(px(&miter, 21, 21), [0, 0, 0, 255], "miter fills the outer corner");
+    assert_eq!(
+        px(&miter, 21, 21),
+        [0, 0, 0, 255],
+        "miter fills the outer corner"
+    );
     assert_rel(area(&miter), 128.0, 1e-9, "miter area");
     let bevel = corner("bevel");
-    assert_eq!(px(&bevel, 21, 21), [0; 4], "bevel cuts the corner at x+y=42");
+    assert_eq!(
+        px(&bevel, 21, 21),
+        [0; 4],
+        "bevel cuts the corner at x+y=42"
+    );
     assert_eq!(px(&bevel, 20, 20), [0, 0, 0, 255]);
     assert_rel(area(&bevel), 126.0, 0.005, "bevel area");
     let round = corner("round");
-    let want = exact_cov(21, 21, |u, v| (u - 20.0).powi(2) + (v - 20.0).powi(2) <= 4.0);
-    assert!((cov(&round, 21, 21) - want).abs() <= AA_TOL, "{}", cov(&round, 21, 21));
+    let want = exact_cov(21, 21, |u, v| {
+        (u - 20.0).powi(2) + (v - 20.0).powi(2) <= 4.0
+    });
+    assert!(
+        (cov(&round, 21, 21) - want).abs() <= AA_TOL,
+        "{}",
+        cov(&round, 21, 21)
+    );
     assert_rel(area(&round), 124.0 + PI, 0.005, "round area");
     // Unknown names are ignored.
     let mut x = Context::new();

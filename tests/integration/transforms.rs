@@ -133,9 +133,17 @@ fn clear_rect_under_a_rotation() {
     x.rotate(FRAC_PI_4);
     x.clear_rect(-5.0, -5.0, 10.0, 10.0);
     assert_eq!(px(&x, 20, 20), [0; 4]);
-    assert_eq!(px(&x, 26, 20), [0; 4], "offset (6, 0) is inside the diamond");
+    assert_eq!(
+        px(&x, 26, 20),
+        [0; 4],
+        "offset (6, 0) is inside the diamond"
+    );
     assert_eq!(px(&x, 20, 14), [0; 4], "offset (0, -6) is inside too");
-    assert_eq!(px(&x, 25, 25), BLACK, "offset (5, 5) is 7.07 along the diagonal: outside");
+    assert_eq!(
+        px(&x, 25, 25),
+        BLACK,
+        "offset (5, 5) is 7.07 along the diagonal: outside"
+    );
     assert_eq!(px(&x, 15, 15), BLACK);
     // 45° edges are tiny-skia's worst case (see AA_TOL): its quarter-pixel span rounding
     // over-covers them, here by 1.5 px in 100 (measured), so 2% rather than 0.5%.
