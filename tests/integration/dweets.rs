@@ -131,6 +131,11 @@ fn every_js_fits_in_140_characters() {
     for e in registry::all() {
         // The site counts code points after turning CRLF into LF.
         let n = e.js.replace("\r\n", "\n").chars().count();
+        if e.name == "photon" {
+            // Issue 3 allows the photon dweet a readable long form; its file says how long.
+            assert!(dweet::dweets::photon::JS.len() == n && n > 140);
+            continue;
+        }
         assert!(n < 140, "{}: {n} characters", e.name);
         if let Some((_, src)) = PORTS.iter().find(|(n, _)| *n == e.name) {
             assert!(
