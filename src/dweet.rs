@@ -1,5 +1,8 @@
 //! What a dweet is to the runtime: the [`Dweet`] trait, closures as dweets, and `S`, `C`, `T`.
 //!
+//! `S` is V8's `Math.sin` exactly; `C` and `T` use Rust's `cos` and `tan`, which can differ
+//! from V8 in the last bit (no dweet carried here feeds them back into its state).
+//!
 //! A dweet is the body of `u(t)`. Ported to Rust it is a closure `|t, x| { ... }`, or a type with
 //! a `frame` method, that draws into the [`Context`]. It keeps its own state between calls, as a
 //! dweet keeps state on `u` and in globals: a closure captures it, a type holds it in fields.
@@ -30,11 +33,12 @@ impl<F: FnMut(f64, &mut Context)> Dweet for F {
     }
 }
 
-/// `S`: `Math.sin`.
+/// `S`: `Math.sin`, bit for bit as V8 computes it ([`crate::jsmath::sin`]); Rust's own `sin`
+/// differs in the last bit on a few percent of arguments, which feedback dweets amplify.
 #[allow(non_snake_case)]
 #[inline]
 pub fn S(v: f64) -> f64 {
-    v.sin()
+    crate::jsmath::sin(v)
 }
 
 /// `C`: `Math.cos`.

@@ -26,6 +26,7 @@ pub mod clock;
 pub mod color;
 pub mod display;
 pub mod dweet;
+pub mod jsmath;
 pub mod metrics;
 pub mod photon;
 pub mod plot;

@@ -57,7 +57,7 @@ fn dweet_model_matches_the_javascript() {
     let mut first_bad = None;
     for s in sins {
         let (v, r) = (f64::from_bits(bits(&s[0])), bits(&s[1]));
-        let ours = dweet::photon::jsmath::sin(v);
+        let ours = dweet::jsmath::sin(v);
         if ours.to_bits() != r {
             bad += 1;
             first_bad.get_or_insert((v, f64::from_bits(r), ours));

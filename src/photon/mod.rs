@@ -5,7 +5,7 @@
 //! - [`scene`]: the room, block, light and camera, and the dweet's bitwise solid test;
 //! - [`march`]: the kernel, one photon's flight with rattles and absorption;
 //! - [`models`]: how a step is chosen (`dweet`, `cube`, `ideal`);
-//! - [`jsmath`]: V8's `Math.sin`, bit for bit, for the `dweet` model's PRNG;
+//! - [`crate::jsmath`]: V8's `Math.sin`, bit for bit, for the `dweet` model's PRNG;
 //! - [`map`]: the counts, in a dense grid or a hash map;
 //! - [`camera`]: the pixel → cell table, marched once;
 //! - [`tone`]: count → grey → ink;
@@ -26,7 +26,6 @@
 
 pub mod brdf;
 pub mod camera;
-pub mod jsmath;
 pub mod map;
 pub mod march;
 pub mod models;

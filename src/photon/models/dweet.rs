@@ -7,7 +7,7 @@
 //! is a point in the cube, its length anywhere from 0 to √3, and the randomness is derived from
 //! the very geometry it traverses.
 //!
-//! `sin` is [`crate::photon::jsmath::sin`], V8's own fdlibm port, so the values agree with
+//! `sin` is [`crate::jsmath::sin`], V8's own fdlibm port, so the values agree with
 //! Node's `Math.sin` bit for bit (checked in `tests/photon_js.rs`); the `libm` crate's sin,
 //! of the same lineage, differs in the last bit on about 1% of these arguments, which the
 //! feedback would amplify into different photons from then on. There is no per-photon
@@ -23,7 +23,7 @@ pub const FIRST_STEP: Vec3 = [0.5, 0.5, 0.5];
 /// The feedback PRNG: `S(X*1e3+t)*1e4%1`.
 #[inline]
 pub fn prng(x: f64, t: f64) -> f64 {
-    (crate::photon::jsmath::sin(x * 1e3 + t) * 1e4) % 1.0
+    (crate::jsmath::sin(x * 1e3 + t) * 1e4) % 1.0
 }
 
 /// The dweet model: the clock and the step carried from one photon to the next.
