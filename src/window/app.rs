@@ -1,0 +1,270 @@
+//! The winit application handler: turns window events into [`Session`] calls and presents the
+//! canvas through softbuffer.
+//!
+//! It follows winit's and softbuffer's examples: the window and its surface are created in
+//! `resumed` and dropped in `suspended`, each event is a short match arm that records intent,
+//! frames run in `RedrawRequested`, and pacing is set in `about_to_wait` with
+//! `ControlFlow::WaitUntil(next due frame)`. A window of size 0 (minimised) skips `resize` and
+//! `present`, which softbuffer cannot do at size 0, and calls no `u`, as a hidden browser tab
+//! gets no animation frames.
+
+use super::keys::{action_for, Action};
+use super::pacing::EARLY_SLACK;
+use super::session::Session;
+use crate::display::{blit_letterboxed, letterbox, render_frame};
+use anyhow::{anyhow, Result};
+use softbuffer::Surface;
+use std::num::NonZeroU32;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+use winit::application::ApplicationHandler;
+use winit::dpi::{LogicalSize, PhysicalSize};
+use winit::event::{ElementState, KeyEvent, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, OwnedDisplayHandle};
+use winit::window::{Fullscreen, Window, WindowId};
+
+/// The window's first size, in logical pixels: half of the site's 1920x1080.
+pub const INITIAL_SIZE: LogicalSize<f64> = LogicalSize::new(960.0, 540.0);
+
+/// The fastest the title is rewritten while running (it carries `t`, so it changes each frame).
+pub const TITLE_PERIOD: Duration = Duration::from_millis(100);
+
+/// The live window host: the session, and the window once it exists.
+#[derive(Debug)]
+pub struct App {
+    session: Session,
+    view: Option<View>,
+    failure: Option<anyhow::Error>,
+    title: String,
+    title_at: Option<Instant>,
+    redraw_pending: bool,
+}
+
+/// The window and what draws into it.
+#[derive(Debug)]
+struct View {
+    /// Dropped before `window`, which it draws into.
+    surface: Surface<OwnedDisplayHandle, Rc<Window>>,
+    window: Rc<Window>,
+    /// The surface's size; `None` while the window has no area (minimised).
+    size: Option<(NonZeroU32, NonZeroU32)>,
+}
+
+impl App {
+    /// A host for `session`; the window opens when the event loop resumes.
+    pub fn new(session: Session) -> Self {
+        App {
+            session,
+            view: None,
+            failure: None,
+            title: String::new(),
+            title_at: None,
+            redraw_pending: false,
+        }
+    }
+
+    /// What the run ended with: an error if the window could not be made or drawn.
+    pub fn finish(self) -> Result<()> {
+        match self.failure {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, err: anyhow::Error) {
+        self.failure.get_or_insert(err);
+        event_loop.exit();
+    }
+
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<View> {
+        let attrs = Window::default_attributes()
+            .with_title(self.session.title())
+            .with_inner_size(INITIAL_SIZE);
+        let window = Rc::new(
+            event_loop
+                .create_window(attrs)
+                .map_err(|e| anyhow!("cannot create the window: {e}"))?,
+        );
+        let context = softbuffer::Context::new(event_loop.owned_display_handle())
+            .map_err(|e| anyhow!("cannot draw into the window (softbuffer): {e}"))?;
+        let surface = Surface::new(&context, window.clone())
+            .map_err(|e| anyhow!("cannot draw into the window (softbuffer): {e}"))?;
+        let mut view = View {
+            surface,
+            window,
+            size: None,
+        };
+        view.resize(view.window.inner_size())?;
+        Ok(view)
+    }
+
+    fn request_redraw(&mut self) {
+        if let Some(view) = &self.view {
+            if !self.redraw_pending {
+                view.window.request_redraw();
+                self.redraw_pending = true;
+            }
+        }
+    }
+
+    fn key(&mut self, event: &KeyEvent) {
+        let Some(action) = action_for(&event.logical_key, event.physical_key) else {
+            return;
+        };
+        if event.repeat && !action.repeats() {
+            return;
+        }
+        match action {
+            Action::ToggleFullscreen => {
+                if let Some(view) = &self.view {
+                    let on = view.window.fullscreen().is_none();
+                    view.window
+                        .set_fullscreen(on.then_some(Fullscreen::Borderless(None)));
+                }
+            }
+            _ => self.session.push(action),
+        }
+        self.request_redraw();
+    }
+
+    fn resized(&mut self, size: PhysicalSize<u32>) {
+        let Some(view) = &mut self.view else { return };
+        let was_hidden = view.size.is_none();
+        if let Err(e) = view.resize(size) {
+            eprintln!("dweet: {e:#}");
+        }
+        if was_hidden && view.size.is_some() {
+            self.session.reset_pacing(); // back from a minimise: time away is not owed
+        }
+        self.request_redraw();
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        self.redraw_pending = false;
+        let Some(visible) = self.view.as_ref().map(|v| v.size.is_some()) else {
+            return; // a redraw before `resumed` or after `suspended`: nothing to draw into
+        };
+        let now = Instant::now();
+        let had_keys = self.session.has_queued();
+        let done = self.session.frame(now, visible);
+        if let Some(view) = &mut self.view {
+            if let Err(e) = view.present(self.session.runner().context()) {
+                return self.fail(event_loop, e);
+            }
+        }
+        self.session.shown(Instant::now());
+        self.update_title(had_keys || done.calls == 0);
+        if done.more_queued {
+            self.request_redraw();
+        }
+    }
+
+    fn update_title(&mut self, now_please: bool) {
+        let Some(view) = &self.view else { return };
+        let title = self.session.title();
+        let due = self.title_at.is_none_or(|at| at.elapsed() >= TITLE_PERIOD);
+        if title != self.title && (now_please || due || self.session.paused()) {
+            view.window.set_title(&title);
+            self.title = title;
+            self.title_at = Some(Instant::now());
+        }
+    }
+}
+
+impl View {
+    /// Follows a new window size; a zero side hides the canvas until the next resize.
+    fn resize(&mut self, size: PhysicalSize<u32>) -> Result<()> {
+        self.size = match (NonZeroU32::new(size.width), NonZeroU32::new(size.height)) {
+            (Some(w), Some(h)) => {
+                self.surface
+                    .resize(w, h)
+                    .map_err(|e| anyhow!("cannot resize the window's buffer to {w}x{h}: {e}"))?;
+                Some((w, h))
+            }
+            _ => None,
+        };
+        Ok(())
+    }
+
+    /// Shows the site's 16:9 view of the canvas, letterboxed over white.
+    fn present(&mut self, x: &crate::Context) -> Result<()> {
+        let Some((w, h)) = self.size else {
+            return Ok(()); // minimised: nothing to show
+        };
+        let (w, h) = (w.get(), h.get());
+        let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
+            return Ok(());
+        };
+        let Some(frame) = render_frame(x, fw, fh) else {
+            return Ok(());
+        };
+        let mut buffer = self
+            .surface
+            .buffer_mut()
+            .map_err(|e| anyhow!("cannot get the window's buffer: {e}"))?;
+        if buffer.len() != w as usize * h as usize {
+            return Ok(()); // a resize is on its way; draw at the new size
+        }
+        blit_letterboxed(&frame, &mut buffer, w, h, (ox, oy));
+        self.window.pre_present_notify();
+        buffer
+            .present()
+            .map_err(|e| anyhow!("cannot show the frame in the window: {e}"))
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.view.is_some() {
+            return;
+        }
+        match self.open(event_loop) {
+            Ok(view) => {
+                self.view = Some(view);
+                self.request_redraw();
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn suspended(&mut self, _event_loop: &ActiveEventLoop) {
+        self.view = None;
+        self.redraw_pending = false;
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested | WindowEvent::Destroyed => self.session.quit(),
+            WindowEvent::Resized(size) => self.resized(size),
+            WindowEvent::KeyboardInput {
+                event,
+                is_synthetic: false,
+                ..
+            } if event.state == ElementState::Pressed => self.key(&event),
+            WindowEvent::RedrawRequested => self.redraw(event_loop),
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.session.should_quit() || self.failure.is_some() {
+            return event_loop.exit();
+        }
+        let visible = self.view.as_ref().is_some_and(|v| v.size.is_some());
+        if self.session.has_queued() {
+            self.request_redraw();
+        }
+        let flow = match self.session.next_due() {
+            Some(due) if visible && !self.redraw_pending => {
+                if due <= Instant::now() + EARLY_SLACK {
+                    self.request_redraw();
+                    ControlFlow::Wait
+                } else {
+                    ControlFlow::WaitUntil(due)
+                }
+            }
+            _ => ControlFlow::Wait, // a redraw is coming, or nothing is scheduled
+        };
+        event_loop.set_control_flow(flow);
+    }
+}

@@ -1,0 +1,558 @@
+//! A live run of one dweet, without the window: what the keys do, when `u` is called, and
+//! what the title says.
+//!
+//! The window host ([`super::app`]) only turns winit events into [`Action`]s and presents the
+//! canvas; everything with a rule in it lives here, where it is tested without a display.
+//!
+//! - Keys are queued as they arrive and applied in order at the start of the next shown frame,
+//!   so `Right Right S` saves the frame after both steps. A burst of steps (a held key, a script
+//!   pressing keys) runs at most [`MAX_STEPS_PER_FRAME`] calls per shown frame and carries the
+//!   rest over, so the window keeps answering.
+//! - While running, each due frame (see [`Pacer`]) makes `speed` calls of `u` (1, or up to 64
+//!   with `]`); `t` stays frame-based, so fast-forward shows later frames, not a faster clock.
+//!   Before each call the dweet is told the time left in the 1/60 s frame.
+//! - A panic in `u` is shown in the title and counted in [`crate::runner::ErrorLog`], then `u`
+//!   is called again next frame; the message clears after a call that succeeds, as on the site.
+//!   A call over dwitter's 4.1 s limit pauses the dweet with the site's message.
+//! - The window always shows a frame that has been drawn: a paused start and a restart while
+//!   paused run frame 0 at once, so what S saves is `dweet capture NAME --frames N`'s frame N.
+
+use super::keys::Action;
+use super::pacing::{Meter, Pacer, FRAME_PERIOD};
+use super::title::{format_title, TitleInfo};
+use crate::runner::{FrameReport, Runner};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// The most `u` calls per shown frame (`]` doubles up to this).
+pub const MAX_SPEED: u32 = 64;
+
+/// The most queued single steps run in one shown frame; the rest wait for the next frame.
+pub const MAX_STEPS_PER_FRAME: usize = 64;
+
+/// The most key actions kept waiting; presses past this are dropped (and said so on stderr).
+pub const MAX_QUEUED: usize = 4096;
+
+/// The site's message when a frame runs past the time limit.
+pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
+
+/// Time kept back from each frame's budget for scaling and presenting the canvas.
+pub const PRESENT_RESERVE: Duration = Duration::from_millis(3);
+
+/// One dweet running live: its runner, pause state, speed and pending keys.
+#[derive(Debug)]
+pub struct Session {
+    name: String,
+    runner: Runner,
+    out_dir: PathBuf,
+    paused: bool,
+    speed: u32,
+    pacer: Pacer,
+    meter: Meter,
+    queue: VecDeque<Action>,
+    dropped_keys: u64,
+    error: Option<String>,
+    timed_out: bool,
+    quit: bool,
+    frames: Option<u64>,
+    in_u: Duration,
+}
+
+/// What [`Session::frame`] did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FrameDone {
+    /// Calls of `u` made (steps and paced calls).
+    pub calls: u32,
+    /// Whether more queued actions wait for the next frame.
+    pub more_queued: bool,
+}
+
+impl Session {
+    /// A session for dweet `name`, saving screenshots in `out_dir`; runs frame 0 at once when
+    /// `paused`, so the window starts on a drawn frame. `frames` quits after that many calls.
+    pub fn new(
+        name: &str,
+        runner: Runner,
+        out_dir: PathBuf,
+        paused: bool,
+        frames: Option<u64>,
+        now: Instant,
+    ) -> Self {
+        let mut s = Session {
+            name: name.to_string(),
+            runner,
+            out_dir,
+            paused,
+            speed: 1,
+            pacer: Pacer::new(),
+            meter: Meter::new(now),
+            queue: VecDeque::new(),
+            dropped_keys: 0,
+            error: None,
+            timed_out: false,
+            quit: false,
+            frames,
+            in_u: Duration::ZERO,
+        };
+        if paused {
+            s.call(now + FRAME_PERIOD);
+        }
+        s
+    }
+
+    /// Queues a key's action for the next frame. Fullscreen is the window's own business and
+    /// is not queued here.
+    pub fn push(&mut self, action: Action) {
+        if action == Action::Quit {
+            self.quit = true; // at once, even behind a long queue
+            return;
+        }
+        if self.queue.len() >= MAX_QUEUED {
+            self.dropped_keys += 1;
+            if self.dropped_keys.is_power_of_ten_or_one() {
+                eprintln!("dweet: too many keys queued; {} dropped", self.dropped_keys);
+            }
+            return;
+        }
+        self.queue.push_back(action);
+    }
+
+    /// True when actions wait to be applied.
+    pub fn has_queued(&self) -> bool {
+        !self.queue.is_empty()
+    }
+
+    /// Runs one shown frame at `now`: applies queued keys in order, then, if running, `visible`
+    /// and due, calls `u` `speed` times. The caller presents the canvas afterwards.
+    pub fn frame(&mut self, now: Instant, visible: bool) -> FrameDone {
+        let deadline = now + FRAME_PERIOD;
+        let mut done = FrameDone::default();
+        let mut steps = 0;
+        while let Some(&action) = self.queue.front() {
+            if action == Action::Step && self.paused {
+                if steps == MAX_STEPS_PER_FRAME {
+                    break;
+                }
+                steps += 1;
+            }
+            self.queue.pop_front();
+            done.calls += self.apply(action, deadline, now);
+        }
+        done.more_queued = !self.queue.is_empty();
+        if !self.paused && visible && self.pacer.ready(now) {
+            self.pacer.advance(now);
+            for i in 0..self.speed {
+                let calls_left = self.speed - i;
+                let r = self.call_with_share(deadline, calls_left);
+                done.calls += 1;
+                if r.over_limit || self.reached_frame_limit() {
+                    break;
+                }
+            }
+        }
+        done
+    }
+
+    fn apply(&mut self, action: Action, deadline: Instant, now: Instant) -> u32 {
+        match action {
+            Action::TogglePause => {
+                self.paused = !self.paused;
+                if !self.paused {
+                    self.timed_out = false;
+                    self.pacer.reset();
+                    self.meter.restart(now);
+                }
+                0
+            }
+            Action::Step if self.paused => {
+                self.call(deadline);
+                1
+            }
+            Action::Step => 0, // Right only steps while paused
+            Action::Restart => {
+                self.runner.restart();
+                self.error = None;
+                self.timed_out = false;
+                self.pacer.reset();
+                if self.paused {
+                    self.call(deadline);
+                    1
+                } else {
+                    0
+                }
+            }
+            Action::Screenshot => {
+                match self.screenshot() {
+                    Ok(path) => println!("{}", path.display()),
+                    Err(e) => {
+                        let msg = format!("screenshot failed: {e:#}");
+                        eprintln!("dweet: {msg}");
+                        self.error = Some(msg);
+                    }
+                }
+                0
+            }
+            Action::Faster => {
+                self.speed = (self.speed * 2).min(MAX_SPEED);
+                0
+            }
+            Action::Slower => {
+                self.speed = (self.speed / 2).max(1);
+                0
+            }
+            Action::Quit => {
+                self.quit = true;
+                0
+            }
+            Action::ToggleFullscreen => 0, // handled by the window
+        }
+    }
+
+    /// One call with the whole time left before `deadline` as its budget.
+    fn call(&mut self, deadline: Instant) -> FrameReport {
+        self.call_with_share(deadline, 1)
+    }
+
+    /// One call of `u`, told its share of the time left before `deadline` among `calls_left`.
+    fn call_with_share(&mut self, deadline: Instant, calls_left: u32) -> FrameReport {
+        let left = deadline
+            .saturating_duration_since(Instant::now())
+            .saturating_sub(PRESENT_RESERVE);
+        self.runner.set_live_budget(Some(left / calls_left.max(1)));
+        let r = self.runner.step();
+        self.in_u += r.elapsed;
+        self.report(&r);
+        r
+    }
+
+    fn report(&mut self, r: &FrameReport) {
+        match &r.error {
+            Some(e) => {
+                if let Some(line) = self.runner.errors.record(e) {
+                    eprintln!("dweet: {} frame {}: {line}", self.name, r.n);
+                }
+                self.error = Some(e.clone());
+            }
+            None => self.error = None,
+        }
+        if r.over_limit {
+            eprintln!(
+                "dweet: {} frame {} took {:.1} s, over dwitter's 4.1 s frame limit: {TIMED_OUT}",
+                self.name,
+                r.n,
+                r.elapsed.as_secs_f64()
+            );
+            self.paused = true;
+            self.timed_out = true;
+        }
+    }
+
+    /// Saves the site's 1920x1080 view of the canvas as `NAME-NNNNNN.png` (N the last call's
+    /// frame number, as `dweet capture` names it) and returns the path.
+    pub fn screenshot(&self) -> anyhow::Result<PathBuf> {
+        let n = self.runner.next_frame().saturating_sub(1);
+        let png = crate::capture::frame_png(self.runner.context(), false)?;
+        let path = self
+            .out_dir
+            .join(crate::capture::frame_file_name(&self.name, n));
+        crate::capture::write_atomic(&path, &png)
+            .map_err(|e| e.context(format!("writing {}", path.display())))?;
+        Ok(path)
+    }
+
+    /// Records that a frame was shown at `now` (for the fps and time-in-`u` meters).
+    pub fn shown(&mut self, now: Instant) {
+        let in_u = std::mem::take(&mut self.in_u);
+        if !self.paused {
+            self.meter.shown(now, in_u);
+        }
+    }
+
+    /// True once Esc/Q was pressed or the `--frames` limit was reached.
+    pub fn should_quit(&self) -> bool {
+        self.quit || self.reached_frame_limit()
+    }
+
+    /// Asks the session to end (the window was closed).
+    pub fn quit(&mut self) {
+        self.quit = true;
+    }
+
+    fn reached_frame_limit(&self) -> bool {
+        self.frames.is_some_and(|n| self.runner.next_frame() >= n)
+    }
+
+    /// When the next paced frame is due, or `None` when nothing is scheduled (paused).
+    pub fn next_due(&self) -> Option<Instant> {
+        if self.paused {
+            None
+        } else {
+            Some(self.pacer.due().unwrap_or_else(Instant::now))
+        }
+    }
+
+    /// Forgets the schedule (after a minimise), so time away is not owed.
+    pub fn reset_pacing(&mut self) {
+        self.pacer.reset();
+    }
+
+    /// Whether `u` is paused.
+    pub fn paused(&self) -> bool {
+        self.paused
+    }
+
+    /// Calls of `u` per shown frame.
+    pub fn speed(&self) -> u32 {
+        self.speed
+    }
+
+    /// The runner (canvas, clock, errors).
+    pub fn runner(&self) -> &Runner {
+        &self.runner
+    }
+
+    /// The title text for the current state.
+    pub fn title(&self) -> String {
+        let status = self.runner.status();
+        let message = if self.timed_out {
+            Some(TIMED_OUT)
+        } else {
+            self.error.as_deref()
+        };
+        format_title(&TitleInfo {
+            name: &self.name,
+            t: self.runner.last_t(),
+            frame: self.runner.next_frame(),
+            fps: self.meter.fps(),
+            u_ms: self.meter.u_ms(),
+            speed: self.speed,
+            paused: self.paused,
+            status: status.as_deref(),
+            message,
+        })
+    }
+
+    /// The directory screenshots go to.
+    pub fn out_dir(&self) -> &Path {
+        &self.out_dir
+    }
+}
+
+trait OneOrPowerOfTen {
+    fn is_power_of_ten_or_one(self) -> bool;
+}
+impl OneOrPowerOfTen for u64 {
+    fn is_power_of_ten_or_one(self) -> bool {
+        let mut v = self;
+        while v >= 10 && v % 10 == 0 {
+            v /= 10;
+        }
+        v == 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Context;
+    use std::cell::Cell;
+    use std::rc::Rc;
+
+    fn tmp(tag: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("dweet-session-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn default_session(paused: bool, dir: PathBuf) -> Session {
+        let d = crate::registry::build("default", &Default::default()).unwrap();
+        Session::new("default", Runner::new(d), dir, paused, None, Instant::now())
+    }
+
+    #[test]
+    fn paused_start_shows_frame_0_and_steps_in_order_before_a_screenshot() {
+        let dir = tmp("steps");
+        let mut s = default_session(true, dir.clone());
+        assert_eq!(s.runner().next_frame(), 1, "frame 0 is drawn at start");
+        for a in [Action::Step, Action::Step, Action::Screenshot, Action::Step] {
+            s.push(a);
+        }
+        let done = s.frame(Instant::now(), true);
+        assert_eq!(done.calls, 2 + 1);
+        assert_eq!(s.runner().next_frame(), 4);
+        // The screenshot was taken after two steps: frame 2, as `capture --frames 2` has it.
+        let saved = std::fs::read(dir.join("default-000002.png")).unwrap();
+        let mut r = Runner::new(crate::registry::build("default", &Default::default()).unwrap());
+        r.run_to(3, |_| {});
+        assert_eq!(
+            saved,
+            crate::capture::frame_png(r.context(), false).unwrap()
+        );
+        // Paused: a frame with nothing queued calls nothing.
+        assert_eq!(s.frame(Instant::now(), true).calls, 0);
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn a_burst_of_steps_is_spread_over_frames() {
+        let mut s = default_session(true, tmp("burst"));
+        for _ in 0..150 {
+            s.push(Action::Step);
+        }
+        let now = Instant::now();
+        let a = s.frame(now, true);
+        assert_eq!((a.calls, a.more_queued), (64, true));
+        let b = s.frame(now, true);
+        assert_eq!((b.calls, b.more_queued), (64, true));
+        let c = s.frame(now, true);
+        assert_eq!((c.calls, c.more_queued), (22, false));
+        assert_eq!(s.runner().next_frame(), 151);
+    }
+
+    #[test]
+    fn running_calls_speed_times_per_due_frame() {
+        let mut s = default_session(false, tmp("speed"));
+        let t0 = Instant::now();
+        assert_eq!(s.frame(t0, true).calls, 1);
+        assert_eq!(s.frame(t0, true).calls, 0, "not due yet");
+        for _ in 0..3 {
+            s.push(Action::Faster);
+        }
+        let t1 = t0 + FRAME_PERIOD;
+        assert_eq!(s.frame(t1, true).calls, 8);
+        assert_eq!(s.runner().next_frame(), 9);
+        // t stays frame-based at any speed.
+        assert_eq!(s.runner().last_t(), crate::clock::t_of(8));
+        for _ in 0..10 {
+            s.push(Action::Faster);
+        }
+        s.frame(t1, true);
+        assert_eq!(s.speed(), MAX_SPEED);
+        for _ in 0..10 {
+            s.push(Action::Slower);
+        }
+        s.frame(t1, true);
+        assert_eq!(s.speed(), 1);
+        // Minimised (not visible): no calls even when due.
+        assert_eq!(s.frame(t1 + FRAME_PERIOD * 5, false).calls, 0);
+        // Right does not step while running.
+        s.push(Action::Step);
+        assert_eq!(s.frame(t1 + FRAME_PERIOD * 5, false).calls, 0);
+    }
+
+    #[test]
+    fn pause_resume_and_restart() {
+        let mut s = default_session(false, tmp("pause"));
+        let t0 = Instant::now();
+        s.frame(t0, true);
+        s.push(Action::TogglePause);
+        assert_eq!(s.frame(t0 + FRAME_PERIOD, true).calls, 0);
+        assert!(s.paused());
+        assert_eq!(s.next_due(), None);
+        assert!(s.title().contains("| paused"), "{}", s.title());
+        s.push(Action::TogglePause);
+        assert_eq!(s.frame(t0 + FRAME_PERIOD * 100, true).calls, 1);
+        assert_eq!(s.runner().next_frame(), 2, "resume goes on, no jump");
+        s.push(Action::Restart);
+        assert_eq!(s.frame(t0 + FRAME_PERIOD * 101, true).calls, 1);
+        assert_eq!(s.runner().next_frame(), 1, "restart ran frame 0 again");
+    }
+
+    #[test]
+    fn panics_show_in_the_title_and_clear_on_success() {
+        let d = |_t: f64, x: &mut Context| {
+            if x.frame() == 2 {
+                panic!("bad frame");
+            }
+        };
+        let mut s = Session::new(
+            "p",
+            Runner::new(Box::new(d)),
+            tmp("p"),
+            true,
+            None,
+            Instant::now(),
+        );
+        s.push(Action::Step);
+        assert_eq!(s.frame(Instant::now(), true).calls, 1);
+        assert!(s.title().contains("bad frame"), "{}", s.title());
+        s.push(Action::Step);
+        s.frame(Instant::now(), true);
+        assert!(!s.title().contains("bad frame"));
+        assert_eq!(s.runner().errors.total(), 1);
+    }
+
+    #[test]
+    fn the_dweet_gets_the_frame_budget() {
+        struct Budget(Rc<Cell<Option<Duration>>>);
+        impl crate::Dweet for Budget {
+            fn frame(&mut self, _t: f64, _x: &mut Context) {}
+            fn set_live_budget(&mut self, b: Option<Duration>) {
+                self.0.set(b);
+            }
+        }
+        let seen = Rc::new(Cell::new(None));
+        let r = Runner::new(Box::new(Budget(seen.clone())));
+        let mut s = Session::new("b", r, tmp("b"), false, None, Instant::now());
+        s.frame(Instant::now(), true);
+        let b = seen.get().expect("a budget was passed");
+        assert!(
+            b <= FRAME_PERIOD - PRESENT_RESERVE && b > Duration::from_millis(1),
+            "{b:?}"
+        );
+    }
+
+    #[test]
+    fn a_call_over_the_limit_pauses_with_the_sites_message() {
+        let mut s = default_session(false, tmp("limit"));
+        s.frame(Instant::now(), true);
+        // What the runner reports for a call over 4.1 s (not slept here).
+        s.report(&FrameReport {
+            n: 1,
+            t: crate::clock::t_of(1),
+            elapsed: Duration::from_millis(4200),
+            error: None,
+            over_limit: true,
+        });
+        assert!(s.paused());
+        assert!(
+            s.title().ends_with("| Frame timed out, paused dweet."),
+            "{}",
+            s.title()
+        );
+        s.push(Action::TogglePause);
+        s.frame(Instant::now(), true);
+        assert!(!s.paused());
+        assert!(!s.title().contains("timed out"));
+    }
+
+    #[test]
+    fn frame_limit_and_quit() {
+        let d = crate::registry::build("default", &Default::default()).unwrap();
+        let mut s = Session::new(
+            "default",
+            Runner::new(d),
+            tmp("q"),
+            false,
+            Some(3),
+            Instant::now(),
+        );
+        s.push(Action::Faster);
+        s.push(Action::Faster);
+        s.frame(Instant::now(), true);
+        assert_eq!(
+            s.runner().next_frame(),
+            3,
+            "stops at the limit even mid-frame"
+        );
+        assert!(s.should_quit());
+        let mut s = default_session(true, tmp("q2"));
+        assert!(!s.should_quit());
+        for _ in 0..10 {
+            s.push(Action::Step);
+        }
+        s.push(Action::Quit);
+        assert!(s.should_quit(), "quit does not wait behind the queue");
+    }
+}
