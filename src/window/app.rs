@@ -17,6 +17,7 @@ use softbuffer::Surface;
 use std::num::NonZeroU32;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
+use tiny_skia::Pixmap;
 use winit::application::ApplicationHandler;
 use winit::dpi::{LogicalSize, PhysicalSize};
 use winit::event::{ElementState, KeyEvent, WindowEvent};
@@ -48,6 +49,9 @@ struct View {
     window: Rc<Window>,
     /// The surface's size; `None` while the window has no area (minimised).
     size: Option<(NonZeroU32, NonZeroU32)>,
+    /// The last rendered frame and the canvas generation and size it was rendered for, so an
+    /// expose or a key that changed nothing costs a copy, not a re-render.
+    cached: Option<(u64, (u32, u32), Pixmap)>,
 }
 
 impl App {
@@ -93,6 +97,7 @@ impl App {
             surface,
             window,
             size: None,
+            cached: None,
         };
         view.resize(view.window.inner_size())?;
         Ok(view)
@@ -148,7 +153,8 @@ impl App {
         let had_keys = self.session.has_queued();
         let done = self.session.frame(now, visible);
         if let Some(view) = &mut self.view {
-            if let Err(e) = view.present(self.session.runner().context()) {
+            let generation = self.session.generation();
+            if let Err(e) = view.present(self.session.runner().context(), generation) {
                 return self.fail(event_loop, e);
             }
         }
@@ -187,7 +193,8 @@ impl View {
     }
 
     /// Shows the site's 16:9 view of the canvas, letterboxed over white.
-    fn present(&mut self, x: &crate::Context) -> Result<()> {
+    /// `generation` identifies the canvas's content (see [`Session::generation`]).
+    fn present(&mut self, x: &crate::Context, generation: u64) -> Result<()> {
         let Some((w, h)) = self.size else {
             return Ok(()); // minimised: nothing to show
         };
@@ -195,7 +202,14 @@ impl View {
         let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
             return Ok(());
         };
-        let Some(frame) = render_frame(x, fw, fh) else {
+        let fresh = matches!(&self.cached, Some((g, size, _)) if *g == generation && *size == (fw, fh));
+        if !fresh {
+            let Some(frame) = render_frame(x, fw, fh) else {
+                return Ok(());
+            };
+            self.cached = Some((generation, (fw, fh), frame));
+        }
+        let Some((_, _, frame)) = &self.cached else {
             return Ok(());
         };
         let mut buffer = self
@@ -205,7 +219,7 @@ impl View {
         if buffer.len() != w as usize * h as usize {
             return Ok(()); // a resize is on its way; draw at the new size
         }
-        blit_letterboxed(&frame, &mut buffer, w, h, (ox, oy));
+        blit_letterboxed(frame, &mut buffer, w, h, (ox, oy));
         self.window.pre_present_notify();
         buffer
             .present()

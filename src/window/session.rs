@@ -57,6 +57,7 @@ pub struct Session {
     quit: bool,
     frames: Option<u64>,
     in_u: Duration,
+    generation: u64,
 }
 
 /// What [`Session::frame`] did.
@@ -94,6 +95,7 @@ impl Session {
             quit: false,
             frames,
             in_u: Duration::ZERO,
+            generation: 0,
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -172,6 +174,7 @@ impl Session {
             Action::Step => 0, // Right only steps while paused
             Action::Restart => {
                 self.runner.restart();
+                self.generation += 1;
                 self.error = None;
                 self.timed_out = false;
                 self.pacer.reset();
@@ -221,6 +224,7 @@ impl Session {
             .saturating_sub(PRESENT_RESERVE);
         self.runner.set_live_budget(Some(left / calls_left.max(1)));
         let r = self.runner.step();
+        self.generation += 1;
         self.in_u += r.elapsed;
         self.report(&r);
         r
@@ -251,7 +255,7 @@ impl Session {
     /// Saves the site's 1920x1080 view of the canvas as `NAME-NNNNNN.png` (N the last call's
     /// frame number, as `dweet capture` names it) and returns the path.
     pub fn screenshot(&self) -> anyhow::Result<PathBuf> {
-        let n = self.runner.next_frame().saturating_sub(1);
+        let n = self.last_frame();
         let png = crate::capture::frame_png(self.runner.context(), false)?;
         let path = self
             .out_dir
@@ -259,6 +263,17 @@ impl Session {
         crate::capture::write_atomic(&path, &png)
             .map_err(|e| e.context(format!("writing {}", path.display())))?;
         Ok(path)
+    }
+
+    /// The number of the last call of `u`, as `capture` numbers frames (0 before any call).
+    pub fn last_frame(&self) -> u64 {
+        self.runner.next_frame().saturating_sub(1)
+    }
+
+    /// Counts every change to the canvas (a call of `u`, a restart), so the window re-renders
+    /// only when it changed.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Records that a frame was shown at `now` (for the fps and time-in-`u` meters).
@@ -323,7 +338,7 @@ impl Session {
         format_title(&TitleInfo {
             name: &self.name,
             t: self.runner.last_t(),
-            frame: self.runner.next_frame(),
+            frame: self.last_frame(),
             fps: self.meter.fps(),
             u_ms: self.meter.u_ms(),
             speed: self.speed,

@@ -16,7 +16,8 @@ pub struct TitleInfo<'a> {
     pub name: &'a str,
     /// The `t` of the last call of `u`.
     pub t: f64,
-    /// The `frame` global of the last call (the number of calls made).
+    /// The number of the last call, from 0, as `dweet capture --frames` counts frames and S
+    /// names its file (the dweet's `frame` global was one more; `t` is this over 60).
     pub frame: u64,
     /// Shown frames per second, once measured.
     pub fps: Option<f64>,

@@ -1,0 +1,506 @@
+//! The real-window test: `dweet run` in a real X server (Xvfb), driven with xdotool, its
+//! screen read back with xwd.
+//!
+//! It checks what a user sees: the window opens and shows the site's frame letterboxed over
+//! white (the X server's pixels, compared with the library's own rendering and with where the
+//! default dweet's bars must be), S saves a PNG whose pixels match a headless capture of the
+//! same frame, keys pressed in a burst are all applied in order, the window survives resizes
+//! to 1x1 and past the screen's size and an unmap/map (what a minimise does without a window
+//! manager), and Esc quits with exit code 0. Without X it checks that `dweet run` says so in
+//! one line naming `dweet capture`, and does not panic.
+//!
+//! The X server: `DISPLAY` if set (`.ci/run` starts Xvfb on :99), otherwise an Xvfb started
+//! here on a free display. Where neither works, or xdotool/xwd are missing, the window test is
+//! skipped with a printed reason, unless `DWEET_REQUIRE_WINDOW=1` (set by `.ci/run`), where it
+//! fails instead.
+
+use dweet::display::{blit_letterboxed, letterbox, render_frame};
+use dweet::Runner;
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::mpsc::{channel, Receiver};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_dweet");
+
+/// Stops and reaps a child process when dropped, so a failing test leaves nothing running:
+/// SIGTERM first (Xvfb then removes its lock and socket), SIGKILL if it lingers.
+struct Reap(Child);
+impl Drop for Reap {
+    fn drop(&mut self) {
+        if let Ok(None) = self.0.try_wait() {
+            let pid = self.0.id().to_string();
+            let _ = Command::new("kill").args(["-TERM", &pid]).status();
+            let until = Instant::now() + Duration::from_secs(5);
+            while matches!(self.0.try_wait(), Ok(None)) && Instant::now() < until {
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        }
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// A directory removed when dropped.
+struct TempDir(PathBuf);
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        let d = std::env::temp_dir().join(format!("dweet-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        TempDir(d)
+    }
+}
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// An X server to talk to: its `DISPLAY` name, and the Xvfb if this test started it.
+struct XServer {
+    display: String,
+    _xvfb: Option<Reap>,
+}
+
+fn on_path(tool: &str) -> bool {
+    std::env::var_os("PATH").is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(tool).is_file()))
+}
+
+/// Skips (printing why) or, under `DWEET_REQUIRE_WINDOW=1`, fails.
+fn unavailable(reason: &str) -> Option<XServer> {
+    if std::env::var("DWEET_REQUIRE_WINDOW").as_deref() == Ok("1") {
+        panic!("the real-window test cannot run: {reason} (DWEET_REQUIRE_WINDOW=1 requires it)");
+    }
+    eprintln!("skipping the real-window test: {reason}");
+    None
+}
+
+/// The X server to use, or `None` (after printing why) when there is none to be had.
+fn x_server() -> Option<XServer> {
+    for tool in ["xdotool", "xwd"] {
+        if !on_path(tool) {
+            return unavailable(&format!("`{tool}` is not installed (apt-get install xdotool x11-apps)"));
+        }
+    }
+    if let Some(d) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
+        return match xdo(&d, &["getdisplaygeometry"]) {
+            Ok(_) => Some(XServer { display: d, _xvfb: None }),
+            Err(e) => unavailable(&format!("DISPLAY={d} does not answer: {e}")),
+        };
+    }
+    if !on_path("Xvfb") {
+        return unavailable("DISPLAY is not set and Xvfb is not installed (apt-get install xvfb)");
+    }
+    // -displayfd: Xvfb picks a free display and writes its number once it accepts clients.
+    // -noreset: by default the server resets when its last client leaves, and refuses
+    // connections meanwhile, which races with the dweet connecting after an xdotool call.
+    let child = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1920x1080x24", "-nolisten", "tcp", "-noreset"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut child = match child {
+        Ok(c) => Reap(c),
+        Err(e) => return unavailable(&format!("cannot start Xvfb: {e}")),
+    };
+    let out = child.0.stdout.take().unwrap();
+    let (tx, rx) = channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = BufReader::new(out).read_line(&mut line);
+        let _ = tx.send(line);
+    });
+    let display = match rx.recv_timeout(Duration::from_secs(20)) {
+        Ok(n) if n.trim().parse::<u32>().is_ok() => format!(":{}", n.trim()),
+        _ => return unavailable("Xvfb did not start within 20 s"),
+    };
+    // It said it is ready; make sure a client really gets in before the test starts.
+    let until = Instant::now() + Duration::from_secs(10);
+    while let Err(e) = xdo(&display, &["getdisplaygeometry"]) {
+        if Instant::now() > until {
+            return unavailable(&format!("Xvfb on {display} does not answer: {e}"));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Some(XServer {
+        display,
+        _xvfb: Some(child),
+    })
+}
+
+/// Runs xdotool on `display`; its stdout, or what went wrong.
+fn xdo(display: &str, args: &[&str]) -> Result<String, String> {
+    let out = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", display)
+        .output()
+        .map_err(|e| format!("cannot run xdotool: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "xdotool {args:?} failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// Polls `f` every 50 ms until it gives `Some`, or panics with `what` after `secs`.
+fn wait_for<T>(secs: u64, what: &str, mut f: impl FnMut() -> Option<T>) -> T {
+    let until = Instant::now() + Duration::from_secs(secs);
+    loop {
+        if let Some(v) = f() {
+            return v;
+        }
+        assert!(Instant::now() < until, "timed out after {secs} s waiting for {what}");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// A screenshot of the X screen, as `0x00RRGGBB` pixels.
+struct Screen {
+    width: usize,
+    height: usize,
+    px: Vec<u32>,
+}
+
+impl Screen {
+    /// Reads the root window with `xwd` and decodes its ZPixmap (32 bits per pixel).
+    fn grab(display: &str) -> Screen {
+        let out = Command::new("xwd")
+            .args(["-root", "-silent", "-display", display])
+            .output()
+            .expect("running xwd");
+        assert!(out.status.success(), "xwd failed: {}", String::from_utf8_lossy(&out.stderr));
+        Screen::from_xwd(&out.stdout)
+    }
+
+    fn from_xwd(d: &[u8]) -> Screen {
+        let field = |i: usize| u32::from_be_bytes(d[i * 4..i * 4 + 4].try_into().unwrap()) as usize;
+        let (header, format, width, height) = (field(0), field(2), field(4), field(5));
+        let (byte_order, bpp, line) = (field(7), field(11), field(12));
+        let (rmask, gmask, bmask, ncolors) = (field(14), field(15), field(16), field(19));
+        assert_eq!((format, bpp), (2, 32), "expected a 32-bit ZPixmap from xwd");
+        let shift = |m: usize| m.trailing_zeros();
+        let start = header + ncolors * 12;
+        let mut px = Vec::with_capacity(width * height);
+        for y in 0..height {
+            for x in 0..width {
+                let b: [u8; 4] = d[start + y * line + x * 4..][..4].try_into().unwrap();
+                let v = if byte_order == 0 { u32::from_le_bytes(b) } else { u32::from_be_bytes(b) } as usize;
+                let c = |m: usize| ((v & m) >> shift(m)) as u32;
+                px.push((c(rmask) << 16) | (c(gmask) << 8) | c(bmask));
+            }
+        }
+        Screen { width, height, px }
+    }
+
+    /// The `w` x `h` region at `(x, y)`, clipped to the screen.
+    fn region(&self, x: usize, y: usize, w: usize, h: usize) -> (usize, usize, Vec<u32>) {
+        let (w, h) = (w.min(self.width - x), h.min(self.height - y));
+        let mut out = Vec::with_capacity(w * h);
+        for j in y..y + h {
+            out.extend_from_slice(&self.px[j * self.width + x..j * self.width + x + w]);
+        }
+        (w, h, out)
+    }
+}
+
+/// What the window must show at `w` x `h` for the runner's canvas: the library's 16:9 view,
+/// letterboxed over white.
+fn expected_window(r: &Runner, w: u32, h: u32) -> Vec<u32> {
+    let (ox, oy, fw, fh) = letterbox(w, h).unwrap();
+    let frame = render_frame(r.context(), fw, fh).unwrap();
+    let mut buf = vec![0; (w * h) as usize];
+    blit_letterboxed(&frame, &mut buf, w, h, (ox, oy));
+    buf
+}
+
+/// The share of pixels whose channels differ by more than 8.
+fn mismatch(a: &[u32], b: &[u32]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let ch = |v: u32, s: u32| ((v >> s) & 0xff) as i32;
+    let bad = a
+        .iter()
+        .zip(b)
+        .filter(|(p, q)| [0, 8, 16].iter().any(|&s| (ch(**p, s) - ch(**q, s)).abs() > 8))
+        .count();
+    bad as f64 / a.len().max(1) as f64
+}
+
+/// The x ranges of dark runs along row `y` of a `w`-wide image.
+fn dark_runs(px: &[u32], w: usize, y: usize) -> Vec<(usize, usize)> {
+    let row = &px[y * w..(y + 1) * w];
+    let mut runs = Vec::new();
+    let mut start = None;
+    for (x, &p) in row.iter().chain(std::iter::once(&0xffffff)).enumerate() {
+        let dark = (p >> 16 & 0xff) < 128 && (p >> 8 & 0xff) < 128 && (p & 0xff) < 128;
+        match (dark, start) {
+            (true, None) => start = Some(x),
+            (false, Some(s)) => {
+                runs.push((s, x));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    runs
+}
+
+/// The running `dweet run` process under test.
+struct Live {
+    x: String,
+    window: String,
+    lines: Receiver<String>,
+    stderr: Receiver<String>,
+    child: Reap,
+}
+
+impl Live {
+    fn start(x: &XServer, dir: &Path, args: &[&str]) -> Live {
+        let mut child = Reap(
+            Command::new(BIN)
+                .args(args)
+                .current_dir(dir)
+                .env("DISPLAY", &x.display)
+                .env_remove("WAYLAND_DISPLAY")
+                .env_remove("WAYLAND_SOCKET")
+                .stdin(Stdio::null())
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .expect("starting dweet"),
+        );
+        let (tx, lines) = channel();
+        let out = child.0.stdout.take().unwrap();
+        std::thread::spawn(move || {
+            for l in BufReader::new(out).lines().map_while(Result::ok) {
+                let _ = tx.send(l);
+            }
+        });
+        let (etx, stderr) = channel();
+        let mut err = child.0.stderr.take().unwrap();
+        std::thread::spawn(move || {
+            let mut s = String::new();
+            let _ = err.read_to_string(&mut s);
+            let _ = etx.send(s);
+        });
+        let d = x.display.clone();
+        let window = wait_for(60, "the dweet window to appear", || {
+            if let Some(status) = child.0.try_wait().unwrap() {
+                let err = stderr.recv_timeout(Duration::from_secs(5)).unwrap_or_default();
+                panic!("dweet exited before its window appeared on {d} ({status}): {err}");
+            }
+            let ids = xdo(&d, &["search", "--onlyvisible", "--name", "^dweet default"]).ok()?;
+            ids.lines().next().map(str::to_string)
+        });
+        let live = Live { x: d, window, lines, stderr, child };
+        live.xdo(&["windowfocus", &live.window]);
+        live
+    }
+
+    fn xdo(&self, args: &[&str]) -> String {
+        xdo(&self.x, args).unwrap()
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        let mut args = vec!["key", "--delay", "20"];
+        args.extend_from_slice(keys);
+        self.xdo(&args);
+    }
+
+    fn title(&self) -> String {
+        self.xdo(&["getwindowname", &self.window]).trim().to_string()
+    }
+
+    /// The window's position and size on the screen.
+    fn geometry(&self) -> (usize, usize, u32, u32) {
+        let out = self.xdo(&["getwindowgeometry", "--shell", &self.window]);
+        let get = |k: &str| -> usize {
+            out.lines()
+                .find_map(|l| l.strip_prefix(&format!("{k}=")))
+                .and_then(|v| v.trim().parse().ok())
+                .unwrap_or_else(|| panic!("no {k} in {out:?}"))
+        };
+        (get("X"), get("Y"), get("WIDTH") as u32, get("HEIGHT") as u32)
+    }
+
+    fn resize(&self, w: u32, h: u32) {
+        self.xdo(&["windowsize", &self.window, &w.to_string(), &h.to_string()]);
+        wait_for(20, &format!("the window to become {w}x{h}"), || {
+            let (_, _, gw, gh) = self.geometry();
+            (gw, gh) == (w, h)
+        }
+        .then_some(()));
+    }
+
+    /// The next line on stdout: a screenshot's path.
+    fn saved(&self) -> PathBuf {
+        let line = self
+            .lines
+            .recv_timeout(Duration::from_secs(60))
+            .expect("a screenshot path on stdout within 60 s");
+        PathBuf::from(line)
+    }
+
+    /// Waits until the X server shows `r`'s frame in the window, and returns that screen.
+    fn shows(&self, r: &Runner, what: &str) -> Screen {
+        let (x, y, w, h) = self.geometry();
+        let want = expected_window(r, w, h);
+        let mut last = 1.0;
+        let until = Instant::now() + Duration::from_secs(30);
+        loop {
+            let screen = Screen::grab(&self.x);
+            let (rw, rh, got) = screen.region(x, y, w as usize, h as usize);
+            assert_eq!((rw as u32, rh as u32), (w, h), "the window must be on screen");
+            last = mismatch(&got, &want).min(last);
+            if last <= 0.001 {
+                return screen;
+            }
+            assert!(
+                Instant::now() < until,
+                "{what}: the {w}x{h} window does not show the frame ({:.2}% of pixels differ)",
+                last * 100.0
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// Waits for the process to end; its status and stderr.
+    fn exit(mut self, secs: u64) -> (ExitStatus, String) {
+        let status = wait_for(secs, "dweet to exit", || self.child.0.try_wait().unwrap());
+        let err = self.stderr.recv_timeout(Duration::from_secs(5)).unwrap_or_default();
+        (status, err)
+    }
+}
+
+/// The headless runner at frame `n` (after calls 0..=n), as `dweet capture default --frames n`.
+fn headless(n: u64) -> Runner {
+    let mut r = Runner::new(dweet::registry::build("default", &Default::default()).unwrap());
+    r.run_to(n + 1, |_| {});
+    r
+}
+
+/// Checks a saved screenshot: its name is frame `n`, and its pixels are the headless capture's.
+fn check_screenshot(path: &Path, dir: &Path, n: u64) {
+    assert_eq!(path.parent(), Some(dir), "saved in the working directory: {path:?}");
+    assert_eq!(path.file_name().unwrap().to_str(), Some(format!("default-{n:06}.png").as_str()));
+    let saved = tiny_skia::Pixmap::load_png(path).expect("a readable PNG");
+    let want = dweet::display::render_site_frame(headless(n).context());
+    assert_eq!((saved.width(), saved.height()), (1920, 1080));
+    assert!(saved.data() == want.data(), "frame {n}: the screenshot's pixels differ from a headless capture");
+}
+
+/// The default dweet's nine bars along the window's row through their middle: where they must
+/// be at frame `n`, to within 2 pixels, inside a `w` x `h` window.
+fn check_bars(screen: &Screen, (x, y, w, h): (usize, usize, u32, u32), n: u64) {
+    let (ox, oy, fw, fh) = letterbox(w, h).unwrap();
+    let (_, _, px) = screen.region(x, y, w as usize, h as usize);
+    let s = fw as f64 / 1920.0;
+    let row = oy as usize + (500.0 * fh as f64 / 1080.0) as usize; // bars span y 400..600
+    let runs = dark_runs(&px, w as usize, row);
+    assert_eq!(runs.len(), 9, "nine bars in row {row} of the {w}x{h} window: {runs:?}");
+    let t = dweet::clock::t_of(n);
+    for (i, &(a, b)) in runs.iter().enumerate() {
+        let left = ox as f64 + (400.0 + i as f64 * 100.0 + t.sin() * 300.0) * s;
+        assert!((a as f64 - left).abs() <= 2.0, "bar {i} starts at {a}, not {left:.1}");
+        assert!(((b - a) as f64 - 50.0 * s).abs() <= 2.0, "bar {i} is {} wide", b - a);
+    }
+    // Letterboxing is white: the rows above and below the frame (when there are any).
+    let white = |j: usize| px[j * w as usize..(j + 1) * w as usize].iter().all(|&p| p == 0xffffff);
+    if oy > 0 {
+        assert!(white(0) && white(h as usize - 1), "the letterbox bands must be white");
+    }
+}
+
+#[test]
+fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
+    let Some(x) = x_server() else { return };
+    let dir = TempDir::new("window-test");
+    let live = Live::start(&x, &dir.0, &["run", "default", "--paused"]);
+    assert!(live.title().contains("| frame 0 | paused"), "{}", live.title());
+
+    // Three steps, then S: frame 3, the same pixels as `dweet capture default --frames 3`.
+    live.keys(&["Right", "Right", "Right", "s"]);
+    check_screenshot(&live.saved(), &dir.0, 3);
+    assert!(live.title().starts_with("dweet default | t=0.050 | frame 3 | paused"), "{}", live.title());
+    let r3 = headless(3);
+    let screen = live.shows(&r3, "at the first size");
+    check_bars(&screen, live.geometry(), 3);
+
+    // A wide, short window: letterboxed left and right; a tall one: white bands above and below.
+    for (w, h) in [(800, 300), (400, 300)] {
+        live.resize(w, h);
+        let screen = live.shows(&r3, &format!("at {w}x{h}"));
+        check_bars(&screen, live.geometry(), 3);
+    }
+
+    // Tiny and huge (past the 1920x1080 screen), then back: still drawing and answering keys.
+    live.resize(1, 1);
+    live.resize(4000, 3000);
+    live.resize(640, 360);
+    live.keys(&["Right", "s"]);
+    check_screenshot(&live.saved(), &dir.0, 4);
+    check_bars(&live.shows(&headless(4), "after the resizes"), live.geometry(), 4);
+
+    // Unmapped and mapped again (a minimise, without a window manager), then a burst of keys:
+    // every press lands, in order, before the S that follows them.
+    live.xdo(&["windowunmap", "--sync", &live.window]);
+    live.xdo(&["windowmap", "--sync", &live.window]);
+    live.xdo(&["windowfocus", &live.window]);
+    let mut burst = vec!["Right"; 40];
+    burst.push("s");
+    live.keys(&burst);
+    check_screenshot(&live.saved(), &dir.0, 44);
+    live.shows(&headless(44), "after the burst of keys");
+
+    // Space runs it: the frame number moves on.
+    live.keys(&["space"]);
+    wait_for(30, "frames to advance after Space", || {
+        let t = live.title();
+        let n: u64 = t.split("| frame ").nth(1)?.split(' ').next()?.parse().ok()?;
+        (n > 50 && !t.contains("paused")).then_some(())
+    });
+
+    live.keys(&["Escape"]);
+    let (status, stderr) = live.exit(30);
+    assert!(status.success(), "Esc must quit cleanly, got {status}; stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// Runs `dweet run default` with the given display variables and no others.
+fn run_without_a_window(display: Option<&str>) -> (ExitStatus, String) {
+    let mut cmd = Command::new(BIN);
+    cmd.args(["run", "default"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .stdin(Stdio::null());
+    if let Some(d) = display {
+        cmd.env("DISPLAY", d);
+    }
+    let out = cmd.output().expect("running dweet");
+    (out.status, String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn without_a_display_run_says_so_in_one_line_and_names_capture() {
+    let (status, stderr) = run_without_a_window(None);
+    assert!(!status.success(), "must fail without a display");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
+    assert!(stderr.contains("no display") && stderr.contains("DISPLAY is not set"), "{stderr}");
+    assert!(stderr.contains("dweet capture default --frames"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn an_unreachable_x_server_is_the_same_one_line_error() {
+    // A display number no server listens on.
+    let (status, stderr) = run_without_a_window(Some(":31999"));
+    assert!(!status.success());
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
+    assert!(stderr.contains("no display") && stderr.contains("dweet capture default"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
