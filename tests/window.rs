@@ -13,6 +13,9 @@
 //! here on a free display. Where neither works, or xdotool/xwd are missing, the window test is
 //! skipped with a printed reason, unless `DWEET_REQUIRE_WINDOW=1` (set by `.ci/run`), where it
 //! fails instead.
+//!
+//! Built only with the `window` feature (a headless-only build has no `dweet run` window).
+#![cfg(feature = "window")]
 
 use dweet::display::{blit_letterboxed, letterbox, render_frame};
 use dweet::Runner;
@@ -65,7 +68,8 @@ struct XServer {
 }
 
 fn on_path(tool: &str) -> bool {
-    std::env::var_os("PATH").is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(tool).is_file()))
+    std::env::var_os("PATH")
+        .is_some_and(|p| std::env::split_paths(&p).any(|d| d.join(tool).is_file()))
 }
 
 /// Skips (printing why) or, under `DWEET_REQUIRE_WINDOW=1`, fails.
@@ -81,12 +85,17 @@ fn unavailable(reason: &str) -> Option<XServer> {
 fn x_server() -> Option<XServer> {
     for tool in ["xdotool", "xwd"] {
         if !on_path(tool) {
-            return unavailable(&format!("`{tool}` is not installed (apt-get install xdotool x11-apps)"));
+            return unavailable(&format!(
+                "`{tool}` is not installed (apt-get install xdotool x11-apps)"
+            ));
         }
     }
     if let Some(d) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
         return match xdo(&d, &["getdisplaygeometry"]) {
-            Ok(_) => Some(XServer { display: d, _xvfb: None }),
+            Ok(_) => Some(XServer {
+                display: d,
+                _xvfb: None,
+            }),
             Err(e) => unavailable(&format!("DISPLAY={d} does not answer: {e}")),
         };
     }
@@ -97,7 +106,16 @@ fn x_server() -> Option<XServer> {
     // -noreset: by default the server resets when its last client leaves, and refuses
     // connections meanwhile, which races with the dweet connecting after an xdotool call.
     let child = Command::new("Xvfb")
-        .args(["-displayfd", "1", "-screen", "0", "1920x1080x24", "-nolisten", "tcp", "-noreset"])
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "1920x1080x24",
+            "-nolisten",
+            "tcp",
+            "-noreset",
+        ])
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -154,7 +172,10 @@ fn wait_for<T>(secs: u64, what: &str, mut f: impl FnMut() -> Option<T>) -> T {
         if let Some(v) = f() {
             return v;
         }
-        assert!(Instant::now() < until, "timed out after {secs} s waiting for {what}");
+        assert!(
+            Instant::now() < until,
+            "timed out after {secs} s waiting for {what}"
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
 }
@@ -173,7 +194,11 @@ impl Screen {
             .args(["-root", "-silent", "-display", display])
             .output()
             .expect("running xwd");
-        assert!(out.status.success(), "xwd failed: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "xwd failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         Screen::from_xwd(&out.stdout)
     }
 
@@ -189,7 +214,11 @@ impl Screen {
         for y in 0..height {
             for x in 0..width {
                 let b: [u8; 4] = d[start + y * line + x * 4..][..4].try_into().unwrap();
-                let v = if byte_order == 0 { u32::from_le_bytes(b) } else { u32::from_be_bytes(b) } as usize;
+                let v = if byte_order == 0 {
+                    u32::from_le_bytes(b)
+                } else {
+                    u32::from_be_bytes(b)
+                } as usize;
                 let c = |m: usize| ((v & m) >> shift(m)) as u32;
                 px.push((c(rmask) << 16) | (c(gmask) << 8) | c(bmask));
             }
@@ -225,7 +254,11 @@ fn mismatch(a: &[u32], b: &[u32]) -> f64 {
     let bad = a
         .iter()
         .zip(b)
-        .filter(|(p, q)| [0, 8, 16].iter().any(|&s| (ch(**p, s) - ch(**q, s)).abs() > 8))
+        .filter(|(p, q)| {
+            [0, 8, 16]
+                .iter()
+                .any(|&s| (ch(**p, s) - ch(**q, s)).abs() > 8)
+        })
         .count();
     bad as f64 / a.len().max(1) as f64
 }
@@ -290,13 +323,21 @@ impl Live {
         let d = x.display.clone();
         let window = wait_for(60, "the dweet window to appear", || {
             if let Some(status) = child.0.try_wait().unwrap() {
-                let err = stderr.recv_timeout(Duration::from_secs(5)).unwrap_or_default();
+                let err = stderr
+                    .recv_timeout(Duration::from_secs(5))
+                    .unwrap_or_default();
                 panic!("dweet exited before its window appeared on {d} ({status}): {err}");
             }
             let ids = xdo(&d, &["search", "--onlyvisible", "--name", "^dweet default"]).ok()?;
             ids.lines().next().map(str::to_string)
         });
-        let live = Live { x: d, window, lines, stderr, child };
+        let live = Live {
+            x: d,
+            window,
+            lines,
+            stderr,
+            child,
+        };
         live.xdo(&["windowfocus", &live.window]);
         live
     }
@@ -312,7 +353,9 @@ impl Live {
     }
 
     fn title(&self) -> String {
-        self.xdo(&["getwindowname", &self.window]).trim().to_string()
+        self.xdo(&["getwindowname", &self.window])
+            .trim()
+            .to_string()
     }
 
     /// The window's position and size on the screen.
@@ -324,16 +367,23 @@ impl Live {
                 .and_then(|v| v.trim().parse().ok())
                 .unwrap_or_else(|| panic!("no {k} in {out:?}"))
         };
-        (get("X"), get("Y"), get("WIDTH") as u32, get("HEIGHT") as u32)
+        (
+            get("X"),
+            get("Y"),
+            get("WIDTH") as u32,
+            get("HEIGHT") as u32,
+        )
     }
 
     fn resize(&self, w: u32, h: u32) {
         self.xdo(&["windowsize", &self.window, &w.to_string(), &h.to_string()]);
         wait_for(20, &format!("the window to become {w}x{h}"), || {
-            let (_, _, gw, gh) = self.geometry();
-            (gw, gh) == (w, h)
-        }
-        .then_some(()));
+            {
+                let (_, _, gw, gh) = self.geometry();
+                (gw, gh) == (w, h)
+            }
+            .then_some(())
+        });
     }
 
     /// The next line on stdout: a screenshot's path.
@@ -354,7 +404,11 @@ impl Live {
         loop {
             let screen = Screen::grab(&self.x);
             let (rw, rh, got) = screen.region(x, y, w as usize, h as usize);
-            assert_eq!((rw as u32, rh as u32), (w, h), "the window must be on screen");
+            assert_eq!(
+                (rw as u32, rh as u32),
+                (w, h),
+                "the window must be on screen"
+            );
             last = mismatch(&got, &want).min(last);
             if last <= 0.001 {
                 return screen;
@@ -371,7 +425,10 @@ impl Live {
     /// Waits for the process to end; its status and stderr.
     fn exit(mut self, secs: u64) -> (ExitStatus, String) {
         let status = wait_for(secs, "dweet to exit", || self.child.0.try_wait().unwrap());
-        let err = self.stderr.recv_timeout(Duration::from_secs(5)).unwrap_or_default();
+        let err = self
+            .stderr
+            .recv_timeout(Duration::from_secs(5))
+            .unwrap_or_default();
         (status, err)
     }
 }
@@ -385,12 +442,22 @@ fn headless(n: u64) -> Runner {
 
 /// Checks a saved screenshot: its name is frame `n`, and its pixels are the headless capture's.
 fn check_screenshot(path: &Path, dir: &Path, n: u64) {
-    assert_eq!(path.parent(), Some(dir), "saved in the working directory: {path:?}");
-    assert_eq!(path.file_name().unwrap().to_str(), Some(format!("default-{n:06}.png").as_str()));
+    assert_eq!(
+        path.parent(),
+        Some(dir),
+        "saved in the working directory: {path:?}"
+    );
+    assert_eq!(
+        path.file_name().unwrap().to_str(),
+        Some(format!("default-{n:06}.png").as_str())
+    );
     let saved = tiny_skia::Pixmap::load_png(path).expect("a readable PNG");
     let want = dweet::display::render_site_frame(headless(n).context());
     assert_eq!((saved.width(), saved.height()), (1920, 1080));
-    assert!(saved.data() == want.data(), "frame {n}: the screenshot's pixels differ from a headless capture");
+    assert!(
+        saved.data() == want.data(),
+        "frame {n}: the screenshot's pixels differ from a headless capture"
+    );
 }
 
 /// The default dweet's nine bars along the window's row through their middle: where they must
@@ -401,17 +468,35 @@ fn check_bars(screen: &Screen, (x, y, w, h): (usize, usize, u32, u32), n: u64) {
     let s = fw as f64 / 1920.0;
     let row = oy as usize + (500.0 * fh as f64 / 1080.0) as usize; // bars span y 400..600
     let runs = dark_runs(&px, w as usize, row);
-    assert_eq!(runs.len(), 9, "nine bars in row {row} of the {w}x{h} window: {runs:?}");
+    assert_eq!(
+        runs.len(),
+        9,
+        "nine bars in row {row} of the {w}x{h} window: {runs:?}"
+    );
     let t = dweet::clock::t_of(n);
     for (i, &(a, b)) in runs.iter().enumerate() {
         let left = ox as f64 + (400.0 + i as f64 * 100.0 + t.sin() * 300.0) * s;
-        assert!((a as f64 - left).abs() <= 2.0, "bar {i} starts at {a}, not {left:.1}");
-        assert!(((b - a) as f64 - 50.0 * s).abs() <= 2.0, "bar {i} is {} wide", b - a);
+        assert!(
+            (a as f64 - left).abs() <= 2.0,
+            "bar {i} starts at {a}, not {left:.1}"
+        );
+        assert!(
+            ((b - a) as f64 - 50.0 * s).abs() <= 2.0,
+            "bar {i} is {} wide",
+            b - a
+        );
     }
     // Letterboxing is white: the rows above and below the frame (when there are any).
-    let white = |j: usize| px[j * w as usize..(j + 1) * w as usize].iter().all(|&p| p == 0xffffff);
+    let white = |j: usize| {
+        px[j * w as usize..(j + 1) * w as usize]
+            .iter()
+            .all(|&p| p == 0xffffff)
+    };
     if oy > 0 {
-        assert!(white(0) && white(h as usize - 1), "the letterbox bands must be white");
+        assert!(
+            white(0) && white(h as usize - 1),
+            "the letterbox bands must be white"
+        );
     }
 }
 
@@ -420,12 +505,21 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
     let Some(x) = x_server() else { return };
     let dir = TempDir::new("window-test");
     let live = Live::start(&x, &dir.0, &["run", "default", "--paused"]);
-    assert!(live.title().contains("| frame 0 | paused"), "{}", live.title());
+    assert!(
+        live.title().contains("| frame 0 | paused"),
+        "{}",
+        live.title()
+    );
 
     // Three steps, then S: frame 3, the same pixels as `dweet capture default --frames 3`.
     live.keys(&["Right", "Right", "Right", "s"]);
     check_screenshot(&live.saved(), &dir.0, 3);
-    assert!(live.title().starts_with("dweet default | t=0.050 | frame 3 | paused"), "{}", live.title());
+    assert!(
+        live.title()
+            .starts_with("dweet default | t=0.050 | frame 3 | paused"),
+        "{}",
+        live.title()
+    );
     let r3 = headless(3);
     let screen = live.shows(&r3, "at the first size");
     check_bars(&screen, live.geometry(), 3);
@@ -443,7 +537,11 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
     live.resize(640, 360);
     live.keys(&["Right", "s"]);
     check_screenshot(&live.saved(), &dir.0, 4);
-    check_bars(&live.shows(&headless(4), "after the resizes"), live.geometry(), 4);
+    check_bars(
+        &live.shows(&headless(4), "after the resizes"),
+        live.geometry(),
+        4,
+    );
 
     // Unmapped and mapped again (a minimise, without a window manager), then a burst of keys:
     // every press lands, in order, before the S that follows them.
@@ -460,13 +558,22 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
     live.keys(&["space"]);
     wait_for(30, "frames to advance after Space", || {
         let t = live.title();
-        let n: u64 = t.split("| frame ").nth(1)?.split(' ').next()?.parse().ok()?;
+        let n: u64 = t
+            .split("| frame ")
+            .nth(1)?
+            .split(' ')
+            .next()?
+            .parse()
+            .ok()?;
         (n > 50 && !t.contains("paused")).then_some(())
     });
 
     live.keys(&["Escape"]);
     let (status, stderr) = live.exit(30);
-    assert!(status.success(), "Esc must quit cleanly, got {status}; stderr: {stderr}");
+    assert!(
+        status.success(),
+        "Esc must quit cleanly, got {status}; stderr: {stderr}"
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
@@ -482,7 +589,10 @@ fn run_without_a_window(display: Option<&str>) -> (ExitStatus, String) {
         cmd.env("DISPLAY", d);
     }
     let out = cmd.output().expect("running dweet");
-    (out.status, String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status,
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -490,8 +600,14 @@ fn without_a_display_run_says_so_in_one_line_and_names_capture() {
     let (status, stderr) = run_without_a_window(None);
     assert!(!status.success(), "must fail without a display");
     assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
-    assert!(stderr.contains("no display") && stderr.contains("DISPLAY is not set"), "{stderr}");
-    assert!(stderr.contains("dweet capture default --frames"), "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("DISPLAY is not set"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("dweet capture default --frames"),
+        "{stderr}"
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
@@ -501,6 +617,9 @@ fn an_unreachable_x_server_is_the_same_one_line_error() {
     let (status, stderr) = run_without_a_window(Some(":31999"));
     assert!(!status.success());
     assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
-    assert!(stderr.contains("no display") && stderr.contains("dweet capture default"), "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("dweet capture default"),
+        "{stderr}"
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
 }

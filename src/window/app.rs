@@ -202,7 +202,8 @@ impl View {
         let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
             return Ok(());
         };
-        let fresh = matches!(&self.cached, Some((g, size, _)) if *g == generation && *size == (fw, fh));
+        let fresh =
+            matches!(&self.cached, Some((g, size, _)) if *g == generation && *size == (fw, fh));
         if !fresh {
             let Some(frame) = render_frame(x, fw, fh) else {
                 return Ok(());
