@@ -112,7 +112,7 @@ impl Session {
         }
         if self.queue.len() >= MAX_QUEUED {
             self.dropped_keys += 1;
-            if self.dropped_keys.is_power_of_ten_or_one() {
+            if one_or_power_of_ten(self.dropped_keys) {
                 eprintln!("dweet: too many keys queued; {} dropped", self.dropped_keys);
             }
             return;
@@ -354,17 +354,12 @@ impl Session {
     }
 }
 
-trait OneOrPowerOfTen {
-    fn is_power_of_ten_or_one(self) -> bool;
-}
-impl OneOrPowerOfTen for u64 {
-    fn is_power_of_ten_or_one(self) -> bool {
-        let mut v = self;
-        while v >= 10 && v % 10 == 0 {
-            v /= 10;
-        }
-        v == 1
+/// True for 1, 10, 100, ...: when to say again that keys are being dropped.
+fn one_or_power_of_ten(mut v: u64) -> bool {
+    while v >= 10 && v % 10 == 0 {
+        v /= 10;
     }
+    v == 1
 }
 
 #[cfg(test)]
@@ -374,10 +369,9 @@ mod tests {
     use std::cell::Cell;
     use std::rc::Rc;
 
+    /// A directory for screenshots (created only by the test that saves one).
     fn tmp(tag: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("dweet-session-{tag}-{}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        d
+        std::env::temp_dir().join(format!("dweet-session-{tag}-{}", std::process::id()))
     }
 
     fn default_session(paused: bool, dir: PathBuf) -> Session {
@@ -388,6 +382,7 @@ mod tests {
     #[test]
     fn paused_start_shows_frame_0_and_steps_in_order_before_a_screenshot() {
         let dir = tmp("steps");
+        std::fs::create_dir_all(&dir).unwrap();
         let mut s = default_session(true, dir.clone());
         assert_eq!(s.runner().next_frame(), 1, "frame 0 is drawn at start");
         for a in [Action::Step, Action::Step, Action::Screenshot, Action::Step] {
@@ -407,6 +402,19 @@ mod tests {
         // Paused: a frame with nothing queued calls nothing.
         assert_eq!(s.frame(Instant::now(), true).calls, 0);
         std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn a_full_queue_drops_keys_but_still_quits() {
+        let mut s = default_session(true, tmp("full"));
+        for _ in 0..MAX_QUEUED + 5 {
+            s.push(Action::Step);
+        }
+        assert_eq!((s.queue.len(), s.dropped_keys), (MAX_QUEUED, 5));
+        s.push(Action::Quit);
+        assert!(s.should_quit());
+        assert!([1, 10, 1000].into_iter().all(one_or_power_of_ten));
+        assert!(![2, 11, 0].into_iter().any(one_or_power_of_ten));
     }
 
     #[test]
