@@ -10,14 +10,13 @@
 
 use super::keys::{action_for, Action};
 use super::pacing::EARLY_SLACK;
+use super::present;
 use super::session::Session;
-use crate::display::{blit_letterboxed, letterbox, render_frame};
 use anyhow::{anyhow, Result};
 use softbuffer::Surface;
 use std::num::NonZeroU32;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
-use tiny_skia::Pixmap;
 use winit::application::ApplicationHandler;
 use winit::dpi::{LogicalSize, PhysicalSize};
 use winit::event::{ElementState, KeyEvent, WindowEvent};
@@ -49,9 +48,6 @@ struct View {
     window: Rc<Window>,
     /// The surface's size; `None` while the window has no area (minimised).
     size: Option<(NonZeroU32, NonZeroU32)>,
-    /// The last rendered frame and the canvas generation and size it was rendered for, so an
-    /// expose or a key that changed nothing costs a copy, not a re-render.
-    cached: Option<(u64, (u32, u32), Pixmap)>,
 }
 
 impl App {
@@ -97,7 +93,6 @@ impl App {
             surface,
             window,
             size: None,
-            cached: None,
         };
         view.resize(view.window.inner_size())?;
         Ok(view)
@@ -153,8 +148,7 @@ impl App {
         let had_keys = self.session.has_queued();
         let done = self.session.frame(now, visible);
         if let Some(view) = &mut self.view {
-            let generation = self.session.generation();
-            if let Err(e) = view.present(self.session.runner().context(), generation) {
+            if let Err(e) = view.present(self.session.runner().context()) {
                 return self.fail(event_loop, e);
             }
         }
@@ -192,35 +186,19 @@ impl View {
         Ok(())
     }
 
-    /// Shows the site's 16:9 view of the canvas, letterboxed over white.
-    /// `generation` identifies the canvas's content (see [`Session::generation`]).
-    fn present(&mut self, x: &crate::Context, generation: u64) -> Result<()> {
+    /// Shows the site's 16:9 view of the canvas, letterboxed over white (see [`present`]).
+    fn present(&mut self, x: &crate::Context) -> Result<()> {
         let Some((w, h)) = self.size else {
             return Ok(()); // minimised: nothing to show
-        };
-        let (w, h) = (w.get(), h.get());
-        let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
-            return Ok(());
-        };
-        let fresh =
-            matches!(&self.cached, Some((g, size, _)) if *g == generation && *size == (fw, fh));
-        if !fresh {
-            let Some(frame) = render_frame(x, fw, fh) else {
-                return Ok(());
-            };
-            self.cached = Some((generation, (fw, fh), frame));
-        }
-        let Some((_, _, frame)) = &self.cached else {
-            return Ok(());
         };
         let mut buffer = self
             .surface
             .buffer_mut()
             .map_err(|e| anyhow!("cannot get the window's buffer: {e}"))?;
-        if buffer.len() != w as usize * h as usize {
+        if buffer.len() != w.get() as usize * h.get() as usize {
             return Ok(()); // a resize is on its way; draw at the new size
         }
-        blit_letterboxed(frame, &mut buffer, w, h, (ox, oy));
+        present::draw(x, &mut buffer, w.get(), h.get());
         self.window.pre_present_notify();
         buffer
             .present()

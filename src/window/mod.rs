@@ -16,6 +16,7 @@
 pub mod app;
 pub mod keys;
 pub mod pacing;
+pub mod present;
 pub mod session;
 pub mod title;
 

@@ -57,7 +57,6 @@ pub struct Session {
     quit: bool,
     frames: Option<u64>,
     in_u: Duration,
-    generation: u64,
 }
 
 /// What [`Session::frame`] did.
@@ -95,7 +94,6 @@ impl Session {
             quit: false,
             frames,
             in_u: Duration::ZERO,
-            generation: 0,
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -174,7 +172,6 @@ impl Session {
             Action::Step => 0, // Right only steps while paused
             Action::Restart => {
                 self.runner.restart();
-                self.generation += 1;
                 self.error = None;
                 self.timed_out = false;
                 self.pacer.reset();
@@ -224,7 +221,6 @@ impl Session {
             .saturating_sub(PRESENT_RESERVE);
         self.runner.set_live_budget(Some(left / calls_left.max(1)));
         let r = self.runner.step();
-        self.generation += 1;
         self.in_u += r.elapsed;
         self.report(&r);
         r
@@ -268,12 +264,6 @@ impl Session {
     /// The number of the last call of `u`, as `capture` numbers frames (0 before any call).
     pub fn last_frame(&self) -> u64 {
         self.runner.next_frame().saturating_sub(1)
-    }
-
-    /// Counts every change to the canvas (a call of `u`, a restart), so the window re-renders
-    /// only when it changed.
-    pub fn generation(&self) -> u64 {
-        self.generation
     }
 
     /// Records that a frame was shown at `now` (for the fps and time-in-`u` meters).

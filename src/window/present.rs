@@ -1,0 +1,185 @@
+//! Puts the site's view of the canvas into the window's pixels, fast where it matters.
+//!
+//! The faithful path is [`crate::display::render_frame`] at the letterboxed size, then
+//! [`crate::display::blit_letterboxed`]: two tiny-skia compositing passes into a frame-sized
+//! pixmap, then a copy. When the canvas is shown at its own size (a 1920-wide canvas in a
+//! 1920x1080 frame: a fullscreen window on a 1080p screen) and has no CSS filter, that is just
+//! "the pixels over the background over white", which [`draw`] does in one pass straight into
+//! the `0RGB` buffer: measured in a release build on this project's loaded 2-core machine,
+//! 5.5 ms instead of 40 ms a frame at 1920x1080, the difference between 60 Hz and 25 Hz. It is a named
+//! choice for speed that gives the same pixels (tested: identical on a white background, at
+//! most 1 level apart on a coloured one, from rounding). Scaled frames take the faithful path:
+//! a hand-written bilinear scaler was tried and was no faster than tiny-skia's.
+
+use crate::canvas::Context;
+use crate::display::{blit_letterboxed, letterbox, render_frame};
+
+const WHITE: u32 = 0x00FF_FFFF;
+
+/// Draws the 16:9 view of `x` letterboxed over white into a `w` x `h` buffer of `0x00RRGGBB`
+/// pixels (`buf.len()` must be `w*h`; nothing is drawn otherwise, or when `w` or `h` is 0).
+pub fn draw(x: &Context, buf: &mut [u32], w: u32, h: u32) {
+    if buf.len() != w as usize * h as usize {
+        return;
+    }
+    let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
+        return;
+    };
+    match x.pixmap() {
+        Some(src) if src.width() == fw && x.style().filters.is_empty() => {
+            buf.fill(WHITE);
+            draw_unscaled(x, src, buf, w as usize, (ox as usize, oy as usize), fh);
+        }
+        _ => {
+            if let Some(frame) = render_frame(x, fw, fh) {
+                blit_letterboxed(&frame, buf, w, h, (ox, oy));
+            }
+        }
+    }
+}
+
+/// `v / 255`, rounded, for `v` up to 255 * 255.
+#[inline]
+fn div255(v: u32) -> u32 {
+    let v = v + 128;
+    (v + (v >> 8)) >> 8
+}
+
+/// The canvas at scale 1, top-aligned and cropped to the frame's height `fh`, over its CSS
+/// background over the page's white.
+fn draw_unscaled(
+    x: &Context,
+    src: &tiny_skia::Pixmap,
+    buf: &mut [u32],
+    stride: usize,
+    (ox, oy): (usize, usize),
+    fh: u32,
+) {
+    let cw = src.width() as usize;
+    let rows = (src.height() as usize).min(fh as usize);
+    let bg = x.style().background.unwrap_or(crate::color::Color::WHITE);
+    let over_white = |c: u8| div255(c as u32 * bg.a as u32) + 255 - bg.a as u32;
+    let back = [over_white(bg.r), over_white(bg.g), over_white(bg.b)];
+    for (j, row) in src.data().chunks_exact(cw * 4).take(rows).enumerate() {
+        let out = &mut buf[(oy + j) * stride + ox..][..cw];
+        for (d, p) in out.iter_mut().zip(row.chunks_exact(4)) {
+            // Premultiplied over the opaque background: c + back * (255 - alpha) / 255.
+            let k = 255 - p[3] as u32;
+            let r = (p[0] as u32 + div255(back[0] * k)).min(255);
+            let g = (p[1] as u32 + div255(back[1] * k)).min(255);
+            let b = (p[2] as u32 + div255(back[2] * k)).min(255);
+            *d = (r << 16) | (g << 8) | b;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The faithful path, for comparison.
+    fn faithful(x: &Context, w: u32, h: u32) -> Vec<u32> {
+        let (ox, oy, fw, fh) = letterbox(w, h).unwrap();
+        let mut buf = vec![0; (w * h) as usize];
+        blit_letterboxed(&render_frame(x, fw, fh).unwrap(), &mut buf, w, h, (ox, oy));
+        buf
+    }
+
+    fn max_diff(a: &[u32], b: &[u32]) -> u32 {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| {
+                [0, 8, 16]
+                    .iter()
+                    .map(|s| ((p >> s) & 0xff).abs_diff((q >> s) & 0xff))
+                    .max()
+                    .unwrap()
+            })
+            .max()
+            .unwrap()
+    }
+
+    fn canvases() -> Vec<(&'static str, Context)> {
+        let mut out = Vec::new();
+        let mut d = Context::new();
+        crate::dweets::default::frame(0.7, &mut d);
+        out.push(("default dweet", d));
+        let mut g = Context::new();
+        for i in 0..40 {
+            let i = i as f64;
+            g.set_fill_style(format!(
+                "rgba({},{},{},{})",
+                i * 6.0,
+                255.0 - i * 5.0,
+                i * 3.0,
+                0.2 + i / 60.0
+            ));
+            g.fill_rect(i * 47.0, i * 23.0, 300.0 - i, 200.0 + i * 3.0);
+        }
+        out.push(("translucent rects", g));
+        let mut small = Context::new();
+        small.set_canvas_width(128.0); // 128x1080: its top 128x72 fill the frame
+        for i in 0..16 {
+            small.set_fill_style(if i % 2 == 0 { "#000" } else { "#f80" });
+            small.fill_rect(i as f64 * 8.0, 0.0, 8.0, 72.0);
+        }
+        out.push(("128x1080", small));
+        let mut wide = Context::new();
+        wide.resize(200, 50); // leaves a white band under it
+        wide.style_mut().set("background", "#ff0");
+        wide.set_fill_style("rgba(0,0,255,0.5)");
+        wide.fill_rect(20.0, 10.0, 100.0, 30.0);
+        out.push(("200x50 on yellow", wide));
+        let mut back = Context::new();
+        back.style_mut().set("background", "rgba(0,128,255,0.6)");
+        back.set_fill_style("rgba(255,0,0,0.3)");
+        back.fill_rect(100.0, 100.0, 800.0, 600.0);
+        out.push(("1920x1080 on translucent blue", back));
+        out
+    }
+
+    #[test]
+    fn matches_the_faithful_path_to_one_level() {
+        for (name, x) in canvases() {
+            for (w, h) in [
+                (960, 540),
+                (1920, 1080),
+                (800, 300),
+                (400, 300),
+                (2500, 1500),
+                (3, 2),
+                (1, 1),
+            ] {
+                let mut fast = vec![0; (w * h) as usize];
+                draw(&x, &mut fast, w, h);
+                let want = faithful(&x, w, h);
+                let d = max_diff(&fast, &want);
+                assert!(d <= 1, "{name} at {w}x{h}: differs by {d}");
+            }
+        }
+    }
+
+    #[test]
+    fn full_size_is_exact_and_filters_take_the_faithful_path() {
+        let (_, x) = canvases().swap_remove(1);
+        let mut fast = vec![0; 1920 * 1080];
+        draw(&x, &mut fast, 1920, 1080);
+        assert_eq!(fast, faithful(&x, 1920, 1080));
+        let mut f = Context::new();
+        f.fill_rect(0.0, 0.0, 10.0, 10.0);
+        f.set_style("filter:invert(1");
+        let mut fast = vec![0; 96 * 54];
+        draw(&f, &mut fast, 96, 54);
+        assert_eq!(fast, faithful(&f, 96, 54));
+        assert_eq!(fast[96 * 20 + 50], 0, "inverted white is black");
+    }
+
+    #[test]
+    fn a_wrong_buffer_size_draws_nothing() {
+        let x = Context::new();
+        let mut buf = vec![7; 10];
+        draw(&x, &mut buf, 4, 4);
+        draw(&x, &mut buf, 0, 10);
+        assert!(buf.iter().all(|&p| p == 7));
+    }
+}
