@@ -524,8 +524,9 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
     let screen = live.shows(&r3, "at the first size");
     check_bars(&screen, live.geometry(), 3);
 
-    // A wide, short window: letterboxed left and right; a tall one: white bands above and below.
-    for (w, h) in [(800, 300), (400, 300)] {
+    // A wide, short window: letterboxed left and right; a tall one: white bands above and below;
+    // the full screen, where the canvas is shown at its own size (the window's one-pass path).
+    for (w, h) in [(800, 300), (400, 300), (1920, 1080)] {
         live.resize(w, h);
         let screen = live.shows(&r3, &format!("at {w}x{h}"));
         check_bars(&screen, live.geometry(), 3);
