@@ -619,8 +619,10 @@ fn an_unreachable_x_server_is_the_same_one_line_error() {
     assert!(!status.success());
     assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr:?}");
     assert!(
-        stderr.contains("no display") && stderr.contains("dweet capture default"),
+        stderr.contains("no display") && stderr.contains("DISPLAY=:31999"),
         "{stderr}"
     );
+    assert!(stderr.contains("dweet capture default"), "{stderr}");
+    assert!(!stderr.contains(".rs:"), "no source locations: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }

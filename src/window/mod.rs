@@ -70,7 +70,13 @@ fn open_event_loop(name: &str) -> Result<EventLoop<()>> {
     let why = if !set("DISPLAY") && !set("WAYLAND_DISPLAY") && !set("WAYLAND_SOCKET") {
         "DISPLAY is not set".to_string()
     } else {
-        title::one_line(&why)
+        // winit says "os error at src/file.rs:788: what"; the source location is noise here.
+        let what = match why.split_once(": ") {
+            Some((at, rest)) if at.starts_with("os error at ") => rest,
+            _ => &why,
+        };
+        let display = std::env::var("DISPLAY").unwrap_or_default();
+        title::one_line(&format!("DISPLAY={display}: {what}"))
     };
     Err(anyhow!("{}", no_display_message(name, &why)))
 }
