@@ -37,9 +37,15 @@ pub struct WindowOptions {
     pub paused: bool,
 }
 
-/// Runs a dweet in a window until it is closed (Esc, Q, the close button, or `frames`).
+/// Runs a registered dweet in a window until it is closed (Esc, Q, the close button, or `frames`).
 pub fn run(opts: WindowOptions) -> Result<()> {
     let dweet = crate::registry::build(&opts.name, &opts.settings)?;
+    run_dweet(dweet, &opts)
+}
+
+/// Runs any dweet (a closure, say) in a window; `opts.name` is only its title and screenshot
+/// name, and `opts.settings` is not used.
+pub fn run_dweet(dweet: Box<dyn crate::Dweet>, opts: &WindowOptions) -> Result<()> {
     let event_loop = open_event_loop(&opts.name)?;
     let out_dir = std::env::current_dir().context("finding the directory for screenshots")?;
     let session = session::Session::new(
