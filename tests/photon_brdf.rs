@@ -1,7 +1,7 @@
 //! The write-up's claims about the surface model, held to numbers by `dweet brdf`'s instrument
 //! ([`dweet::photon::brdf`]). Every run has a fixed seed, so the figures are reproducible; the
 //! tolerances are what the sample size justifies (about 4 standard errors), and the pinned
-//! figures for `cube` and `dweet` (also in docs/photon.md) fail the test if the models drift.
+//! figures for `cube` and `dweet` (also in README.md) fail the test if the models drift.
 
 use dweet::photon::brdf::{direct_light, measure, BrdfConfig, BrdfResult, LAMBERT_CORNER_FRACTION};
 use dweet::photon::models::ModelKind;
