@@ -110,6 +110,24 @@ mod tests {
     }
 
     #[test]
+    fn where_t_times_60_or_0_stops_holding() {
+        // `|0` is ToInt32: from frame 2^31 (414 days at 60 Hz) `t*60|0` wraps to n - 2^32,
+        // while floor(t*60) == n goes on holding up to 2^53/60 (checked at sampled frames).
+        let last = (1u64 << 31) - 1;
+        assert_eq!(frame_from_t(t_of(last)) as i64, last as i64);
+        let first_wrapped = 1u64 << 31;
+        assert_eq!(
+            frame_from_t(t_of(first_wrapped)) as i64,
+            first_wrapped as i64 - (1i64 << 32)
+        );
+        for n in [1_000_000u64, 1_000_000_000, 1 << 40, (1 << 53) / 60] {
+            for k in 0..1000 {
+                assert_eq!((t_of(n + k) * 60.0).floor() as u64, n + k);
+            }
+        }
+    }
+
+    #[test]
     fn clock_ticks_in_order() {
         let mut c = Clock::new();
         assert_eq!(c.tick(), (0, 0.0));

@@ -109,3 +109,50 @@ fn number_printing_and_int32_match_v8() {
         );
     }
 }
+
+/// Frames where the clock is checked against V8: the start, the issue's extremes, and the
+/// edges of ToInt32's range.
+const CLOCK_FRAMES: &[u64] = &[
+    0,
+    1,
+    59,
+    60,
+    1_000_000,
+    1_000_000_000,
+    2_147_483_647,
+    2_147_483_648,
+    4_294_967_296,
+    (1u64 << 53) / 60,
+];
+
+#[test]
+fn the_clock_is_v8s_at_extreme_frames() {
+    if !node_available() {
+        eprintln!("skipped: node not found (install Node.js to check JS semantics against V8)");
+        return;
+    }
+    let list: Vec<String> = CLOCK_FRAMES.iter().map(|n| n.to_string()).collect();
+    let script = format!(
+        "for (const n of [{}]) {{ const t = n/60 + (n>0 ? 0.000001 : 0); \
+         const b = Buffer.alloc(8); b.writeDoubleBE(t); \
+         console.log(b.toString('hex'), t*60|0, Math.floor(t*60)); }}",
+        list.join(",")
+    );
+    let out = Command::new("node").args(["-e", &script]).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    for (&n, line) in CLOCK_FRAMES.iter().zip(text.lines()) {
+        let cols: Vec<&str> = line.split(' ').collect();
+        let t = dweet::clock::t_of(n);
+        assert_eq!(format!("{:016x}", t.to_bits()), cols[0], "t at frame {n}");
+        assert_eq!(
+            dweet::clock::frame_from_t(t).to_string(),
+            cols[1],
+            "t*60|0 at frame {n}"
+        );
+        assert_eq!(
+            ((t * 60.0).floor() as u64).to_string(),
+            cols[2],
+            "floor(t*60) at frame {n}"
+        );
+    }
+}
