@@ -34,6 +34,10 @@ pub enum Command {
     ///
     /// Example: dweet brdf --model dweet --incidence 30 --rattles 1 --photons 1000000 --json
     Brdf(crate::cli::brdf::BrdfArgs),
+    /// Measure the photon dweet's error against run time, against a cached reference.
+    ///
+    /// Example: dweet converge photon --seconds 10 --model ideal --plot converge.png
+    Converge(crate::cli::converge::ConvergeArgs),
 }
 
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).

@@ -6,6 +6,7 @@
 
 pub mod args;
 pub mod brdf;
+pub mod converge;
 
 use crate::registry;
 use anyhow::{Context as _, Result};
@@ -44,6 +45,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Capture(a)) => run_capture(a),
         Some(Command::List(a)) => run_list(a),
         Some(Command::Brdf(a)) => brdf::run(a),
+        Some(Command::Converge(a)) => converge::run(a),
     }
 }
 

@@ -9,7 +9,9 @@
 //! - [`map`]: the counts, in a dense grid or a hash map;
 //! - [`camera`]: the pixel → cell table, marched once;
 //! - [`tone`]: count → grey → ink;
-//! - [`brdf`]: the instrument that measures what a flat surface does with photons.
+//! - [`brdf`]: the instrument that measures what a flat surface does with photons;
+//! - [`error`], [`reference`], [`converge`]: how good an image is against a cached reference
+//!   after a given run time, and the cheap estimate the window title shows.
 //!
 //! [`PhotonDweet`] is the [`Dweet`]: each `u(t)` call traces a fixed number of photons
 //! (default [`DEFAULT_PHOTONS`], one per pixel as in the dweet) and redraws every pixel. With
@@ -26,9 +28,12 @@
 
 pub mod brdf;
 pub mod camera;
+pub mod converge;
+pub mod error;
 pub mod map;
 pub mod march;
 pub mod models;
+pub mod reference;
 pub mod scene;
 pub mod tone;
 
@@ -150,6 +155,7 @@ pub struct PhotonDweet {
     rate: f64,
     pool: rayon::ThreadPool,
     heights: Vec<f64>,
+    half: error::HalfSplit,
 }
 
 impl PhotonDweet {
@@ -169,6 +175,7 @@ impl PhotonDweet {
         });
         let (lo, hi) = scene.key_bounds(cfg.rattles as f64 + 2.0);
         let (map, map_note) = map::for_bounds(lo, hi);
+        let half = error::HalfSplit::new(&table);
         Ok(PhotonDweet {
             cfg,
             scene,
@@ -183,6 +190,7 @@ impl PhotonDweet {
             rate: 0.0,
             pool,
             heights: Vec::new(),
+            half,
         })
     }
 
@@ -230,6 +238,12 @@ impl PhotonDweet {
     /// The step the next photon of the `dweet` model starts with (`a`, `b`, `z`).
     pub fn dweet_step(&self) -> Vec3 {
         self.dweet.carry
+    }
+
+    /// The window title's error estimate, computed now: the relative RMSE of the image as
+    /// measured by [`error::HalfSplit`] from the run itself (`None` before it has a snapshot).
+    pub fn error_estimate(&self) -> Option<f64> {
+        self.half.estimate(self.map.as_ref(), self.emitted)
     }
 
     /// Traces `n` more photons with the configured model.
@@ -390,6 +404,7 @@ impl Dweet for PhotonDweet {
                 self.draw(x);
             }
         }
+        self.half.observe(self.map.as_ref(), self.emitted);
         let secs = start.elapsed().as_secs_f64();
         if secs > 0.0 {
             let now = (self.emitted - before) as f64 / secs;
@@ -402,8 +417,12 @@ impl Dweet for PhotonDweet {
     }
 
     fn status(&self) -> Option<String> {
+        let err = match self.half.cached() {
+            Some(e) => format!(", err~{:.1}%", 100.0 * e),
+            None => String::new(),
+        };
         Some(format!(
-            "{} photons, {}/s, model {}",
+            "{} photons, {}/s, model {}{err}",
             si(self.emitted as f64),
             si(self.rate),
             self.cfg.model

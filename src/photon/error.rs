@@ -1,0 +1,252 @@
+//! How good a photon image is: its error against a reference, and a cheap estimate of that
+//! error from the run alone.
+//!
+//! A pixel's **irradiance estimate** is the photon count of the cell it shows (the camera
+//! table maps pixel → cell) divided by the photons emitted, so that estimates made with
+//! different photon counts compare. Only pixels whose ray found a surface are judged (at every
+//! scale the room is closed, so that is every pixel; a ray that hit nothing within its cap
+//! would be left out).
+//!
+//! - [`rel_rmse`]: the RMS difference of the estimates over those pixels, divided by the RMS of
+//!   the reference's (so dim pixels weigh in by their absolute error, and a pixel the reference
+//!   never lit cannot divide by zero).
+//! - [`psnr`]: PSNR in dB of the tone-mapped 8-bit greys ([`Tone`], the picture the user sees)
+//!   against the reference's greys.
+//! - [`split_estimate`]: the run's own error without a reference. Counts of the first `m`
+//!   photons and of the `n − m` after them are independent estimates of the same image, so
+//!   their difference measures the noise; scaled by `√(m(n−m))/n` it is the noise of all `n`
+//!   (for any per-photon variance `v`: Var(a − b) = v/m + v/(n−m), Var(all) = v/n).
+//!   [`HalfSplit`] keeps the snapshots it needs, and is what the window title shows. It sees
+//!   noise only, not bias: a model that converges to the wrong image looks converged to it.
+
+use super::camera::CameraTable;
+use super::map::CellMap;
+use super::march::Cell;
+use super::tone::{alpha_of, Tone};
+
+/// The cells of the pixels that see a surface, in pixel order.
+pub fn surface_cells(table: &CameraTable) -> Vec<Cell> {
+    table.cells.iter().flatten().copied().collect()
+}
+
+/// The count of each of `cells` in `map`.
+pub fn counts(cells: &[Cell], map: &dyn CellMap) -> Vec<u32> {
+    cells.iter().map(|&c| map.get(c)).collect()
+}
+
+/// The relative RMSE of the estimate `counts / photons` against `ref_counts / ref_photons`:
+/// `√(Σ (e − r)²) / √(Σ r²)`. NaN when there is nothing to judge (no pixels, no photons on
+/// either side, or a reference that is black everywhere).
+pub fn rel_rmse(counts: &[u32], photons: u64, ref_counts: &[u32], ref_photons: u64) -> f64 {
+    if counts.len() != ref_counts.len() || photons == 0 || ref_photons == 0 {
+        return f64::NAN;
+    }
+    let (k, kr) = (1.0 / photons as f64, 1.0 / ref_photons as f64);
+    let (mut se, mut sr) = (0.0f64, 0.0f64);
+    for (&c, &r) in counts.iter().zip(ref_counts) {
+        let (e, r) = (c as f64 * k, r as f64 * kr);
+        se += (e - r) * (e - r);
+        sr += r * r;
+    }
+    if sr > 0.0 {
+        (se / sr).sqrt()
+    } else {
+        f64::NAN
+    }
+}
+
+/// PSNR in dB of the 8-bit greys `tone` gives the two images (scene `scale`), peak 255;
+/// infinite when they are equal, NaN when there are no pixels or the lengths differ.
+pub fn psnr(
+    counts: &[u32],
+    photons: u64,
+    ref_counts: &[u32],
+    ref_photons: u64,
+    tone: Tone,
+    scale: u32,
+) -> f64 {
+    if counts.len() != ref_counts.len() || counts.is_empty() {
+        return f64::NAN;
+    }
+    let grey = |c: u32, n: u64| alpha_of(tone.value(c, n, scale)) as f64;
+    let se: f64 = counts
+        .iter()
+        .zip(ref_counts)
+        .map(|(&c, &r)| {
+            let d = grey(c, photons) - grey(r, ref_photons);
+            d * d
+        })
+        .sum();
+    let mse = se / counts.len() as f64;
+    if mse == 0.0 {
+        f64::INFINITY
+    } else {
+        10.0 * (255.0 * 255.0 / mse).log10()
+    }
+}
+
+/// The relative RMSE of `all` (counts of `n` photons) estimated from itself, given `first`,
+/// the counts of its first `m` photons (`0 < m < n`): the difference of the two independent
+/// parts' estimates, scaled to the noise of all `n` photons and divided by the RMS of the
+/// estimate. `None` when `m` is not strictly between 0 and `n` or nothing is lit.
+pub fn split_estimate(first: &[u32], m: u64, all: &[u32], n: u64) -> Option<f64> {
+    if m == 0 || m >= n || first.len() != all.len() {
+        return None;
+    }
+    let (ka, kb, kf) = (1.0 / m as f64, 1.0 / (n - m) as f64, 1.0 / n as f64);
+    let (mut sd, mut sf) = (0.0f64, 0.0f64);
+    for (&a, &f) in first.iter().zip(all) {
+        let b = f.saturating_sub(a);
+        let d = a as f64 * ka - b as f64 * kb;
+        sd += d * d;
+        let e = f as f64 * kf;
+        sf += e * e;
+    }
+    if sf == 0.0 {
+        return None;
+    }
+    let (m, n) = (m as f64, n as f64);
+    Some((sd / sf).sqrt() * (m * (n - m)).sqrt() / n)
+}
+
+/// Growth in photons between two refreshes of [`HalfSplit`]'s cached estimate.
+pub const REFRESH_GROWTH: f64 = 1.02;
+
+/// The window title's error estimate: snapshots of the pixel counts taken each time the
+/// photons emitted have doubled, and [`split_estimate`] against the snapshot nearest half the
+/// photons. Snapshots and refreshes are keyed by photon counts, never by the clock, so the
+/// estimate after a frame depends only on the photons traced.
+#[derive(Debug, Clone, Default)]
+pub struct HalfSplit {
+    cells: Vec<Cell>,
+    snaps: Vec<(u64, Vec<u32>)>,
+    cached: Option<f64>,
+    cached_at: u64,
+}
+
+impl HalfSplit {
+    /// Snapshots kept: at doublings, so the one nearest half the photons is among the last three.
+    pub const KEEP: usize = 3;
+
+    /// An estimator for the pixels of `table`.
+    pub fn new(table: &CameraTable) -> Self {
+        HalfSplit {
+            cells: surface_cells(table),
+            ..Self::default()
+        }
+    }
+
+    /// Called after photons were traced: takes a snapshot when `emitted` has doubled since the
+    /// last one, and refreshes the cached estimate when it grew by [`REFRESH_GROWTH`].
+    pub fn observe(&mut self, map: &dyn CellMap, emitted: u64) {
+        if emitted == 0 {
+            return;
+        }
+        let last = self.snaps.last().map_or(0, |s| s.0);
+        if emitted < last {
+            self.snaps.clear(); // the map was restarted
+            self.cached = None;
+            self.cached_at = 0;
+        }
+        if (emitted as f64) >= self.cached_at as f64 * REFRESH_GROWTH {
+            self.cached = self.estimate(map, emitted);
+            self.cached_at = emitted;
+        }
+        let last = self.snaps.last().map_or(0, |s| s.0);
+        if emitted >= 2 * last {
+            if self.snaps.len() == Self::KEEP {
+                self.snaps.remove(0);
+            }
+            self.snaps.push((emitted, counts(&self.cells, map)));
+        }
+    }
+
+    /// The estimate computed now from `map` after `emitted` photons (`None` until a snapshot
+    /// strictly before `emitted` exists).
+    pub fn estimate(&self, map: &dyn CellMap, emitted: u64) -> Option<f64> {
+        let (m, first) = self
+            .snaps
+            .iter()
+            .filter(|s| s.0 < emitted)
+            .max_by_key(|s| s.0 as u128 * (emitted - s.0) as u128)?;
+        split_estimate(first, *m, &counts(&self.cells, map), emitted)
+    }
+
+    /// The estimate as of the last refresh.
+    pub fn cached(&self) -> Option<f64> {
+        self.cached
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::photon::map::HashCells;
+
+    #[test]
+    fn rel_rmse_and_psnr_of_known_images() {
+        // Twice the photons, twice the counts: the same estimate.
+        assert_eq!(rel_rmse(&[2, 4, 6], 10, &[4, 8, 12], 20), 0.0);
+        // One pixel off by 1/10 of a photon per photon: √(0.01) / √(0.2² + 0.4²).
+        let e = rel_rmse(&[3, 4], 10, &[2, 4], 10);
+        assert!((e - 0.1 / 0.2f64.sqrt()).abs() < 1e-12, "{e}");
+        assert!(rel_rmse(&[1], 0, &[1], 1).is_nan());
+        assert!(rel_rmse(&[1], 1, &[0], 1).is_nan());
+        assert!(rel_rmse(&[1, 2], 1, &[1], 1).is_nan());
+        let t = Tone::default();
+        assert_eq!(psnr(&[5, 7], 100, &[10, 14], 200, t, 1), f64::INFINITY);
+        let p = psnr(&[0, 7], 100, &[10, 14], 200, t, 1);
+        assert!(p.is_finite() && p > 0.0 && p < 20.0, "{p}"); // one pixel black against bright
+    }
+
+    #[test]
+    fn split_estimate_of_poisson_noise() {
+        // Independent Poisson-like counts (sums of Bernoulli photons): each pixel's relative
+        // error after n photons is √((1−p)/(np)); the split must find it from the run alone.
+        let mut s = 99u64;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (pix, n, m) = (2000usize, 4000u64, 1000u64);
+        let p = 0.05;
+        let (mut first, mut all) = (vec![0u32; pix], vec![0u32; pix]);
+        for k in 0..n {
+            for i in 0..pix {
+                if rnd() < p {
+                    all[i] += 1;
+                    first[i] += (k < m) as u32;
+                }
+            }
+        }
+        let truth = ((1.0 - p) / (n as f64 * p)).sqrt();
+        let est = split_estimate(&first, m, &all, n).unwrap();
+        assert!((est / truth - 1.0).abs() < 0.06, "{est} vs {truth}");
+        assert!(split_estimate(&first, 0, &all, n).is_none());
+        assert!(split_estimate(&first, n, &all, n).is_none());
+    }
+
+    #[test]
+    fn half_split_snapshots_at_doublings() {
+        let table = CameraTable {
+            width: 2,
+            rows: 1,
+            cells: vec![Some([0, 0, 0]), Some([1, 0, 0])],
+            steps: 0,
+        };
+        let mut h = HalfSplit::new(&table);
+        let mut map = HashCells::new();
+        for n in 1..=64u64 {
+            map.add([(n % 2) as i32, 0, 0]);
+            map.add([0, 0, 0]);
+            h.observe(&map, n);
+        }
+        let kept: Vec<u64> = h.snaps.iter().map(|s| s.0).collect();
+        assert_eq!(kept, vec![16, 32, 64]);
+        // At 64 photons the snapshot at 32 is the best split; the image is noise-free here
+        // (every photon adds exactly the same), up to the alternation of the second cell.
+        let e = h.estimate(&map, 64).unwrap();
+        assert!(e < 0.05, "{e}");
+        assert!(h.cached().is_some());
+    }
+}
