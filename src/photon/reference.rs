@@ -247,7 +247,9 @@ pub fn save(r: &Reference, dir: &Path) -> Result<PathBuf> {
             bytes.extend_from_slice(&c.to_le_bytes());
         }
     }
-    let tmp = path.with_extension(format!("partial.{}", std::process::id()));
+    static WRITES: AtomicU64 = AtomicU64::new(0);
+    let n = WRITES.fetch_add(1, Ordering::Relaxed);
+    let tmp = path.with_extension(format!("partial.{}.{n}", std::process::id()));
     let w = std::fs::write(&tmp, &bytes).and_then(|_| std::fs::rename(&tmp, &path));
     if w.is_err() {
         let _ = std::fs::remove_file(&tmp);
