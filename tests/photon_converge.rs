@@ -166,19 +166,19 @@ fn reference_is_cached_by_key() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The window title's estimate (half split) against the real error: within 10% once the
-/// error is under 30% (at larger errors the estimate's own RMS, which it divides by, is
-/// inflated by the noise, and it reads low).
+/// The window title's estimate (half split) against the real error (reference noise
+/// removed): within 15% from the second call on, within 8% once the error is under 50%.
 #[test]
 fn window_estimate_tracks_the_error() {
     let rep = run(&cfg(ModelKind::Ideal, 0, 512_000, 3), ideal_ref());
     let mut checked = 0;
-    for row in rep.rows.iter().filter(|r| r.rel_rmse_net < 0.3) {
+    for row in rep.rows.iter().skip(1) {
         let q = row.estimate / row.rel_rmse_net;
-        assert!((0.9..1.1).contains(&q), "{} photons: {q}", row.photons);
+        let band = if row.rel_rmse_net < 0.5 { 0.08 } else { 0.15 };
+        assert!((q - 1.0).abs() < band, "{} photons: {q}", row.photons);
         checked += 1;
     }
-    assert!(checked >= 3);
+    assert!(checked >= 12, "{checked}");
     // And it is in the status line the window shows.
     let mut d = PhotonDweet::new(Config {
         model: ModelKind::Ideal,

@@ -39,7 +39,7 @@ pub struct ConvergeConfig {
     pub per_call: u64,
     /// Worker threads (0: all cores).
     pub threads: usize,
-    /// Stop after this much wall time in calls.
+    /// Stop after this much wall time in calls (infinite: only `max_photons` stops the run).
     pub seconds: f64,
     /// Also stop once this many photons have been emitted.
     pub max_photons: Option<u64>,
@@ -211,7 +211,7 @@ pub fn run(
             cfg.scale
         );
     }
-    if !(cfg.seconds.is_finite() && cfg.seconds >= 0.0) {
+    if cfg.seconds.is_nan() || cfg.seconds < 0.0 {
         bail!("--seconds must be a number of seconds, not {}", cfg.seconds);
     }
     let mut d = PhotonDweet::new(cfg.dweet_config())?;

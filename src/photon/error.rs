@@ -15,7 +15,8 @@
 //! - [`split_estimate`]: the run's own error without a reference. Counts of the first `m`
 //!   photons and of the `n − m` after them are independent estimates of the same image, so
 //!   their difference measures the noise; scaled by `√(m(n−m))/n` it is the noise of all `n`
-//!   (for any per-photon variance `v`: Var(a − b) = v/m + v/(n−m), Var(all) = v/n).
+//!   (for any per-photon variance `v`: Var(a − b) = v/m + v/(n−m), Var(all) = v/n), and
+//!   divided by the image's RMS with that noise taken out.
 //!   [`HalfSplit`] keeps the snapshots it needs, and is what the window title shows. It sees
 //!   noise only, not bias: a model that converges to the wrong image looks converged to it.
 
@@ -87,8 +88,10 @@ pub fn psnr(
 
 /// The relative RMSE of `all` (counts of `n` photons) estimated from itself, given `first`,
 /// the counts of its first `m` photons (`0 < m < n`): the difference of the two independent
-/// parts' estimates, scaled to the noise of all `n` photons and divided by the RMS of the
-/// estimate. `None` when `m` is not strictly between 0 and `n` or nothing is lit.
+/// parts' estimates, scaled to the noise energy of all `n` photons, over the image's energy
+/// with that noise taken out (the estimate's own energy is the image's plus the noise's, which
+/// would read low while the noise is large). `None` when `m` is not strictly between 0 and
+/// `n`, or the noise is all there is.
 pub fn split_estimate(first: &[u32], m: u64, all: &[u32], n: u64) -> Option<f64> {
     if m == 0 || m >= n || first.len() != all.len() {
         return None;
@@ -102,11 +105,14 @@ pub fn split_estimate(first: &[u32], m: u64, all: &[u32], n: u64) -> Option<f64>
         let e = f as f64 * kf;
         sf += e * e;
     }
-    if sf == 0.0 {
-        return None;
-    }
+    // The noise energy of all n photons, and the image's energy without it.
     let (m, n) = (m as f64, n as f64);
-    Some((sd / sf).sqrt() * (m * (n - m)).sqrt() / n)
+    let noise = sd * m * (n - m) / (n * n);
+    let clean = sf - noise;
+    if !(clean > 0.0) {
+        return None; // nothing lit, or noise all the way
+    }
+    Some((noise / clean).sqrt())
 }
 
 /// Growth in photons between two refreshes of [`HalfSplit`]'s cached estimate.
