@@ -235,6 +235,13 @@ pub fn write_summary(out: &mut impl Write, rep: &Report) -> std::io::Result<()> 
         "{} photons per second over the run",
         crate::photon::si(rep.photons_per_second)
     )?;
+    if let Some(last) = rep.rows.last() {
+        writeln!(
+            out,
+            "last row: brightness {:.4} of the reference's; error with the brightness divided out {:.5}",
+            last.brightness, last.rel_rmse_shape
+        )?;
+    }
     if let Some(t) = &rep.target {
         match (t.reached_seconds, t.reached_photons) {
             (Some(s), Some(p)) => writeln!(
@@ -261,12 +268,12 @@ pub fn write_summary(out: &mut impl Write, rep: &Report) -> std::io::Result<()> 
 pub fn write_csv(out: &mut impl Write, rep: &Report) -> std::io::Result<()> {
     writeln!(
         out,
-        "seconds,frames,photons,steps,rel_rmse,rel_rmse_net,psnr,estimate,fitted"
+        "seconds,frames,photons,steps,rel_rmse,rel_rmse_net,psnr,estimate,fitted,brightness,rel_rmse_shape"
     )?;
     for r in &rep.rows {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             r.seconds,
             r.frames,
             r.photons,
@@ -275,7 +282,9 @@ pub fn write_csv(out: &mut impl Write, rep: &Report) -> std::io::Result<()> {
             r.rel_rmse_net,
             r.psnr,
             r.estimate,
-            r.fitted
+            r.fitted,
+            r.brightness,
+            r.rel_rmse_shape
         )?;
     }
     Ok(())

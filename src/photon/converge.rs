@@ -76,6 +76,10 @@ pub struct Row {
     pub rel_rmse: f64,
     /// The same with the reference's own noise variance subtracted (0 if it would go negative).
     pub rel_rmse_net: f64,
+    /// The estimate's overall brightness relative to the reference ([`error::shape_error`]).
+    pub brightness: f64,
+    /// The relative RMSE once that brightness is divided out: the error in the image's shape.
+    pub rel_rmse_shape: f64,
     /// PSNR in dB of the tone-mapped greys against the reference's.
     pub psnr: f64,
     /// The window title's estimate of the error ([`error::HalfSplit`]); NaN before it has one.
@@ -177,6 +181,7 @@ fn judge(d: &PhotonDweet, cells: &[super::march::Cell], r: &Reference, rc: &[u32
     let rel = error::rel_rmse(&counts, d.emitted(), rc, r.photons());
     let noise = r.noise();
     let net = (rel * rel - noise * noise).max(0.0).sqrt();
+    let (brightness, rel_rmse_shape) = error::shape_error(&counts, d.emitted(), rc, r.photons());
     Row {
         seconds: 0.0,
         frames: 0,
@@ -184,6 +189,8 @@ fn judge(d: &PhotonDweet, cells: &[super::march::Cell], r: &Reference, rc: &[u32
         steps: d.steps(),
         rel_rmse: rel,
         rel_rmse_net: net,
+        brightness,
+        rel_rmse_shape,
         psnr: error::psnr(
             &counts,
             d.emitted(),

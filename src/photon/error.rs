@@ -56,6 +56,35 @@ pub fn rel_rmse(counts: &[u32], photons: u64, ref_counts: &[u32], ref_photons: u
     }
 }
 
+/// The estimate's brightness relative to the reference, `b = Σ e·r / Σ r²` (least squares),
+/// and the relative RMSE left once the estimate is divided by it: the error in the image's
+/// shape, apart from its overall level. `(NaN, NaN)` when there is nothing to judge.
+pub fn shape_error(
+    counts: &[u32],
+    photons: u64,
+    ref_counts: &[u32],
+    ref_photons: u64,
+) -> (f64, f64) {
+    if counts.len() != ref_counts.len() || photons == 0 || ref_photons == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let (k, kr) = (1.0 / photons as f64, 1.0 / ref_photons as f64);
+    let (mut er, mut rr, mut ee) = (0.0f64, 0.0f64, 0.0f64);
+    for (&c, &r) in counts.iter().zip(ref_counts) {
+        let (e, r) = (c as f64 * k, r as f64 * kr);
+        er += e * r;
+        rr += r * r;
+        ee += e * e;
+    }
+    if rr == 0.0 || er == 0.0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let b = er / rr;
+    // Σ (e/b − r)² = ee/b² − 2 er/b + rr
+    let se = (ee / (b * b) - 2.0 * er / b + rr).max(0.0);
+    (b, (se / rr).sqrt())
+}
+
 /// PSNR in dB of the 8-bit greys `tone` gives the two images (scene `scale`), peak 255;
 /// infinite when they are equal, NaN when there are no pixels or the lengths differ.
 pub fn psnr(
@@ -199,6 +228,11 @@ mod tests {
         assert!(rel_rmse(&[1], 0, &[1], 1).is_nan());
         assert!(rel_rmse(&[1], 1, &[0], 1).is_nan());
         assert!(rel_rmse(&[1, 2], 1, &[1], 1).is_nan());
+        // Twice as bright but the same shape: brightness 2, no shape error.
+        let (b, e) = shape_error(&[4, 8, 12], 10, &[2, 4, 6], 10);
+        assert!((b - 2.0).abs() < 1e-12 && e < 1e-7, "{b} {e}");
+        let (_, e) = shape_error(&[3, 4], 10, &[2, 4], 10);
+        assert!(e > 0.05);
         let t = Tone::default();
         assert_eq!(psnr(&[5, 7], 100, &[10, 14], 200, t, 1), f64::INFINITY);
         let p = psnr(&[0, 7], 100, &[10, 14], 200, t, 1);
