@@ -8,9 +8,11 @@
 //   with the browser's WebIDL conversion (0.5 -> 0, -1 -> 300, 2^32+5 -> 5); selftest.mjs checks it.
 // - `S`, `C`, `T` are Math.sin/cos/tan; `R` is the site's function, character for character in
 //   effect: `a = a === undefined ? 1 : a; "rgba("+(r|0)+","+(g|0)+","+(b|0)+","+a+")"`.
-// - `u` is the dweet compiled as `new Function("t", code)` in sloppy mode, in its own global scope
-//   (a `vm` context), so implicit globals (`i=0` without `var`) persist across frames, as on
-//   `window`, and never leak into another dweet. `u` is also a global, so `u.foo` persists.
+// - `u` is the dweet compiled as `new Function("t", code)` in sloppy mode, in its own realm whose
+//   global is an ordinary object (a `vm` context made with DONT_CONTEXTIFY, not a contextified
+//   proxy), so implicit globals (`i=0` without `var`) are plain properties that persist across
+//   frames, as on `window`, cost what they cost in a browser, and never leak into another dweet.
+//   `u` is also a global, so `u.foo` persists.
 // - The clock is the site's loop body, run on the dweet's globals:
 //   `time = frame/FPS; if (time*FPS | 0 == frame-1) time += 0.000001; frame++; u(time)`.
 //   By JS precedence that is `t = n/60 + (n > 0 ? 1e-6 : 0)` on call n, with `frame == n+1` inside
@@ -26,6 +28,14 @@
 
 import vm from 'node:vm';
 import { createCanvas } from '@napi-rs/canvas';
+
+/** vm's flag for a context whose global is an ordinary object (Node 20.18+ / 22.8+). */
+const DONT_CONTEXTIFY = vm.constants?.DONT_CONTEXTIFY;
+if (DONT_CONTEXTIFY === undefined) {
+  throw new Error(
+    `tests/skia/harness.mjs needs vm.constants.DONT_CONTEXTIFY (Node 20.18+ or 22.8+); this is Node ${process.version}`,
+  );
+}
 
 /** The site's frame rate. */
 export const FPS = 60;
@@ -99,8 +109,13 @@ export class DweetRunner {
     attachStyle(c);
     const x = c.getContext('2d');
     this.canvas = c;
-    const g = { c, x, time: 0, frame: 0 };
-    this.global = vm.createContext(g, { name: 'dweet' });
+    // The dweet's realm has an ordinary global object (DONT_CONTEXTIFY): its implicit globals are
+    // plain properties of it, as on the site's `window`. A contextified vm global would route every
+    // global read and write through interceptors on a proxy, which made the photon dweet take
+    // ~8.3 s a frame there (~0.28 s here, as in a plain Node realm) and trip the frame limit.
+    const g = vm.createContext(DONT_CONTEXTIFY, { name: 'dweet' });
+    Object.assign(g, { c, x, time: 0, frame: 0 });
+    this.global = g;
     // S, C, T, R and u are made inside the context, so they belong to its realm, like the site's.
     vm.runInContext(
       'var S = Math.sin, C = Math.cos, T = Math.tan;' +
@@ -110,7 +125,7 @@ export class DweetRunner {
       this.global,
     );
     if (opts.seed !== undefined && opts.seed !== null) {
-      vm.runInContext('Math', this.global).random = seededRandom(opts.seed);
+      g.Math.random = seededRandom(opts.seed);
     }
     try {
       // As the site: the body goes into a sloppy function of t, compiled in the dweet's realm.

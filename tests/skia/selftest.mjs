@@ -109,12 +109,27 @@ test('an exception is recorded and u goes on being called', () => {
   assert.match(bad[1].error, /SyntaxError/);
 });
 
-test('a frame past the time limit pauses the dweet', () => {
-  const r = new DweetRunner('u.n=(u.n|0)+1;if(frame==2)for(;;);', { timeoutMs: 50 });
+test('a frame past the time limit pauses the dweet, keeping what it drew', () => {
+  const r = new DweetRunner('u.n=(u.n|0)+1;x.fillRect(frame,0,1,1);if(frame==2)for(;;);', { timeoutMs: 50 });
   r.step();
   assert.match(r.step(), /timed out/);
   r.step();
   assert.equal(r.global.u.n, 2, 'no call after the pause');
+  // As with the site's loopbuster, what the stopped frame drew before the limit stays.
+  const f = r.pixels();
+  assert.deepEqual([pixel(f, 1, 0)[3], pixel(f, 2, 0)[3], pixel(f, 3, 0)[3]], [255, 255, 0]);
+});
+
+test('the dweet runs on an ordinary global object of its own realm', () => {
+  const r = new DweetRunner('k=1;u.same=globalThis===window&&window===self;u.g=globalThis;u.d=Object.getOwnPropertyDescriptor(globalThis,"k")');
+  r.step();
+  // No contextified proxy in between: the dweet's globalThis is the runner's global itself, so an
+  // implicit global is a plain property on it (a vm proxy costs ~30x on global-heavy dweets).
+  assert.equal(r.global.u.g, r.global);
+  assert.equal(r.global.u.same, true);
+  assert.deepEqual(plain(r.global.u.d), { value: 1, writable: true, enumerable: true, configurable: true });
+  assert.notEqual(r.global.Math, Math, 'its own Math, not Node\'s');
+  assert.equal(r.global.u instanceof r.global.Function, true, 'u belongs to the dweet realm');
 });
 
 test('Math.random can be seeded per dweet', () => {
