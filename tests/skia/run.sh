@@ -10,7 +10,10 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 
-command -v node >/dev/null || { echo "tests/skia: node (v18+) is required" >&2; exit 2; }
+command -v node >/dev/null || { echo "tests/skia: node (20.18+ or 22.8+) is required" >&2; exit 2; }
+# The harness runs each dweet on an ordinary global object: vm.constants.DONT_CONTEXTIFY.
+node -e 'process.exit(require("vm").constants?.DONT_CONTEXTIFY ? 0 : 1)' ||
+  { echo "tests/skia: node $(node --version) lacks vm.constants.DONT_CONTEXTIFY; 20.18+ or 22.8+ is required" >&2; exit 2; }
 
 # npm dependencies, pinned to exact versions in package.json; no lock file is kept.
 if [ ! -d "$here/node_modules/@napi-rs/canvas" ] || [ ! -d "$here/node_modules/pngjs" ]; then
