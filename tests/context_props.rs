@@ -11,6 +11,8 @@ fn num() -> impl Strategy<Value = f64> {
     prop_oneof![
         3 => -20.0..90.0f64,
         1 => prop::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, 1e30, -1e30, 1e-30, 0.5, 1e15]),
+        // The band between the canvas and f32's end, where tiny-skia's own clipping gives out.
+        1 => prop::sample::select(vec![2500.0, -4100.0, 1e5, -3e6, 1e10, -1e20, 3.4e38, -3.5e38, 1e300, 2147483648.0, 4294967296.0]),
         1 => any::<f64>(),
     ]
 }
@@ -26,7 +28,8 @@ fn call() -> impl Strategy<Value = Call> {
         (n(), n()).prop_map(|(a, b)| Call::LineTo(a, b)),
         Just(Call::ClosePath),
         (n(), n(), n(), n()).prop_map(|(a, b, c, d)| Call::Rect(a, b, c, d)),
-        (n(), n(), n(), n(), n(), any::<bool>()).prop_map(|(a, b, r, s, e, ccw)| Call::Arc(a, b, r, s, e, ccw)),
+        (n(), n(), n(), n(), n(), any::<bool>())
+            .prop_map(|(a, b, r, s, e, ccw)| Call::Arc(a, b, r, s, e, ccw)),
         (n(), n(), n(), n(), n(), n(), n(), any::<bool>())
             .prop_map(|(a, b, rx, ry, rot, s, e, ccw)| Call::Ellipse(a, b, rx, ry, rot, s, e, ccw)),
         any::<bool>().prop_map(Call::Fill),
@@ -51,7 +54,8 @@ fn call() -> impl Strategy<Value = Call> {
         (n(), n(), n(), n()).prop_map(|(a, b, c, d)| Call::DrawImageScaled(a, b, c, d)),
         prop::array::uniform8(n()).prop_map(Call::DrawImageSub),
         any::<bool>().prop_map(Call::Smoothing),
-        (n(), n(), n(), n(), n(), n()).prop_map(|(a, b, c, d, e, f)| Call::ImageRoundTrip(a, b, c, d, e, f)),
+        (n(), n(), n(), n(), n(), n())
+            .prop_map(|(a, b, c, d, e, f)| Call::ImageRoundTrip(a, b, c, d, e, f)),
         n().prop_map(Call::CanvasWidth),
         n().prop_map(Call::CanvasHeight),
         any::<u8>().prop_map(Call::Style),

@@ -11,7 +11,7 @@
 //! `saturation`, `color`, `luminosity`) also go through a layer, blended by `blend.rs`
 //! because tiny-skia gets their clipping wrong.
 
-use super::{blend, Context};
+use super::{blend, guard, Context};
 use crate::color::Color;
 use tiny_skia::{BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform};
 
@@ -183,13 +183,20 @@ impl Context {
         let Some(pixmap) = self.pixmap.as_mut() else {
             return;
         };
+        let (w, h) = (pixmap.width(), pixmap.height());
+        let Some(safe) = guard::make_safe(path, &shape, transform, &mut paint, w, h) else {
+            if op.clears_outside() {
+                pixmap.fill(tiny_skia::Color::TRANSPARENT); // drawn as an empty shape
+            }
+            return;
+        };
+        let (path, shape, transform) = (safe.path(), safe.shape(&shape), safe.transform());
         let non_separable = blend::is_non_separable(op);
         if !op.clears_outside() && !non_separable {
             paint.blend_mode = op.blend_mode();
             draw(pixmap, path, &shape, &paint, transform);
             return;
         }
-        let (w, h) = (pixmap.width(), pixmap.height());
         let bounds = device_bounds(path, &shape, transform, w, h);
         let Some((x0, y0, x1, y1)) = bounds else {
             if op.clears_outside() {

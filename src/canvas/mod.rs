@@ -12,6 +12,8 @@
 //! - [`arc`]: `arc` and `ellipse`, added to the current path;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
 //! - [`draw_image`]: `drawImage` of the canvas onto itself;
+//! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
+//!   overflowing coordinates);
 //! - [`image`]: `getImageData`/`putImageData`;
 //! - [`style`]: the canvas element's CSS (`background`, `filter`), applied only at display time.
 //!
@@ -22,6 +24,7 @@ pub mod arc;
 mod blend;
 pub mod composite;
 pub mod draw_image;
+mod guard;
 pub mod image;
 pub mod path;
 pub mod rect;

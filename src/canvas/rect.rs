@@ -8,14 +8,19 @@
 //! two are measured against each other in `benches/fill_rect.rs`.
 
 use super::composite::Shape;
-use super::{finite, CompositeOp, Context};
+use super::{finite, guard, CompositeOp, Context};
 use tiny_skia::{FillRule, PathBuilder, Rect, Stroke};
 
 impl Context {
     /// `x.fillRect(x, y, w, h)`. Negative sizes extend left/up; a zero size or a non-finite
-    /// argument draws nothing (the spec's early return).
+    /// argument draws nothing (the spec's early return). A rect whose corners overflow f32
+    /// (`fillRect(0,0,1e300,9)`) draws nothing either, as in Chrome, where Skia rejects the
+    /// non-finite `SkRect`; a huge finite one (1e30) fills the part on the canvas.
     pub fn fill_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
         if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
+            return;
+        }
+        if ![x, y, x + w, y + h].into_iter().all(guard::fits_f32) {
             return;
         }
         if self.fill_rect_fast(x, y, w, h) {
@@ -53,6 +58,9 @@ impl Context {
         }
         let (x0, y0) = (x.min(x + w) + st.transform.e, y.min(y + h) + st.transform.f);
         let (x1, y1) = (x0 + w.abs(), y0 + h.abs());
+        if ![x0, y0, x1, y1].into_iter().all(guard::fits_f32) {
+            return false; // the general path rejects it in device space
+        }
         if x0.fract() != 0.0 || y0.fract() != 0.0 || x1.fract() != 0.0 || y1.fract() != 0.0 {
             return false;
         }
@@ -96,7 +104,18 @@ impl Context {
         paint.set_color(tiny_skia::Color::BLACK);
         paint.blend_mode = tiny_skia::BlendMode::DestinationOut;
         paint.anti_alias = true;
-        p.fill_path(&path, &paint, FillRule::Winding, ts.to_skia(), None);
+        let shape = Shape::Fill(FillRule::Winding);
+        let (w, h) = (p.width(), p.height());
+        let Some(safe) = guard::make_safe(&path, &shape, ts.to_skia(), &mut paint, w, h) else {
+            return;
+        };
+        p.fill_path(
+            safe.path(),
+            &paint,
+            FillRule::Winding,
+            safe.transform(),
+            None,
+        );
     }
 
     /// `x.strokeRect(x, y, w, h)` with the current line style, under the current transform.

@@ -48,10 +48,24 @@ pub enum Call {
 }
 
 const CSS: &[&str] = &[
-    "red", "#0f08", "rgba(10,20,30,.5)", "hsl(120,50%,50%)", "hsla(0,100%,50%,NaN)", "rgb(1e9,-1e9,0)", "nonsense", "",
-    "#12345", "transparent",
+    "red",
+    "#0f08",
+    "rgba(10,20,30,.5)",
+    "hsl(120,50%,50%)",
+    "hsla(0,100%,50%,NaN)",
+    "rgb(1e9,-1e9,0)",
+    "nonsense",
+    "",
+    "#12345",
+    "transparent",
 ];
-const STYLES: &[&str] = &["filter:invert(1", "background:#ff0", "filter:hue-rotate(1e308deg) contrast(1e9)", "filter:blur(", ""];
+const STYLES: &[&str] = &[
+    "filter:invert(1",
+    "background:#ff0",
+    "filter:hue-rotate(1e308deg) contrast(1e9)",
+    "filter:blur(",
+    "",
+];
 const CAPS: &[&str] = &["butt", "round", "square", "bogus"];
 const JOINS: &[&str] = &["miter", "round", "bevel", ""];
 
@@ -142,7 +156,16 @@ pub fn decode(data: &[u8]) -> Vec<Call> {
             6 => Call::ClosePath,
             7 => Call::Rect(r.f(), r.f(), r.f(), r.f()),
             8 => Call::Arc(r.f(), r.f(), r.f(), r.f(), r.f(), r.byte() & 1 == 1),
-            9 => Call::Ellipse(r.f(), r.f(), r.f(), r.f(), r.f(), r.f(), r.f(), r.byte() & 1 == 1),
+            9 => Call::Ellipse(
+                r.f(),
+                r.f(),
+                r.f(),
+                r.f(),
+                r.f(),
+                r.f(),
+                r.f(),
+                r.byte() & 1 == 1,
+            ),
             10 => Call::Fill(r.byte() & 1 == 1),
             11 => Call::Stroke,
             12 => Call::Save,
@@ -191,7 +214,16 @@ impl Reader<'_> {
     fn f(&mut self) -> f64 {
         let k = self.byte();
         match k % 8 {
-            0 => [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, 1e30, -1e30, 1e-30][self.byte() as usize % 8],
+            0 => [
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                0.0,
+                -0.0,
+                1e30,
+                -1e30,
+                1e-30,
+            ][self.byte() as usize % 8],
             1 | 2 | 3 | 4 => (self.byte() as f64 - 64.0) + self.byte() as f64 / 256.0,
             _ => {
                 let mut b = [0u8; 8];
@@ -218,12 +250,21 @@ pub fn run(calls: &[Call]) -> Context {
 pub fn assert_valid(x: &Context) {
     match x.pixmap() {
         Some(p) => {
-            assert_eq!((p.width(), p.height()), (x.canvas_width(), x.canvas_height()));
+            assert_eq!(
+                (p.width(), p.height()),
+                (x.canvas_width(), x.canvas_height())
+            );
             for (i, px) in p.pixels().iter().enumerate() {
                 let a = px.alpha();
-                assert!(px.red() <= a && px.green() <= a && px.blue() <= a, "pixel {i} is not premultiplied: {px:?}");
+                assert!(
+                    px.red() <= a && px.green() <= a && px.blue() <= a,
+                    "pixel {i} is not premultiplied: {px:?}"
+                );
             }
         }
-        None => assert!(x.canvas_width() == 0 || x.canvas_height() == 0, "a small canvas lost its bitmap"),
+        None => assert!(
+            x.canvas_width() == 0 || x.canvas_height() == 0,
+            "a small canvas lost its bitmap"
+        ),
     }
 }

@@ -1,0 +1,602 @@
+//! Makes a shape safe for tiny-skia before it is drawn: any finite geometry, however large.
+//!
+//! tiny-skia, like Skia, works in f32 and in 16.16 fixed point. Geometry far outside the canvas
+//! (a `fillRect` a 1e30 high, an arc of radius 1e15, a transform that scales by 1e20) makes its
+//! edge builder and hairline stroker fail their debug assertions and, with assertions off,
+//! draw garbage or nothing. [`make_safe`] runs before every draw and gives tiny-skia only
+//! geometry near the canvas:
+//!
+//! - A shape whose device-space points do not fit in f32 draws nothing: Skia rejects a path
+//!   with a non-finite point (`SkPath::isFinite`), so the browser draws nothing either.
+//! - A shape whose device bounds lie within [`PASS`] pixels of the canvas (with the stroke's
+//!   reach) is drawn as it is: the common case costs one bounds check, and its pixels are
+//!   tiny-skia's own.
+//! - A larger fill is mapped to device space in f64 and clipped to a box [`CLIP_MARGIN`]
+//!   pixels around the canvas (Sutherland–Hodgman, one subpath at a time). Clipping a closed
+//!   polygon to a convex box keeps the winding number of every point inside the box, so the
+//!   coverage of every pixel is unchanged: exact for straight edges. A cubic (or quad) is
+//!   kept as it is when its control hull lies inside the box, replaced by its chord when its
+//!   hull misses the visible canvas (the region between curve and chord lies in the hull,
+//!   outside every pixel: still exact), and split in two otherwise, to [`MAX_DEPTH`] levels;
+//!   a piece still straddling after that becomes its chord (the one approximation, on
+//!   curves more than 2^160 times the canvas size, which f32 cannot reach).
+//! - A larger stroke is clipped the same way with the box grown by the stroke's reach (half
+//!   the width, times the miter limit or √2, times the transform's largest stretch): the
+//!   parts cut away lie farther than the reach from every pixel, so their stroke, caps and
+//!   joins cannot touch the canvas, and the cut ends' caps cannot either. A thin stroke
+//!   (tiny-skia's hairline) is drawn from the clipped device path; a wide one is outlined by
+//!   tiny-skia's stroker in the dweet's coordinates (as `stroke_path` does), and the outline
+//!   is clipped as a fill. The reach is capped at [`MAX_REACH`] pixels: a miter longer than
+//!   that is cut (a named approximation on absurd miter limits).
+//!
+//! Where the f64 clip meets a line whose two ends are both farther than ~1e16 px from the
+//! canvas, the visible part's position carries f64 rounding (Skia's own f32 math is coarser).
+
+use super::composite::Shape;
+use std::borrow::Cow;
+use tiny_skia::{FillRule, Path, PathBuilder, PathSegment, PathStroker, Stroke, Transform};
+
+/// Shapes whose device bounds lie within this many pixels of the canvas go to tiny-skia as
+/// they are.
+pub const PASS: f64 = 2048.0;
+/// The margin of the clip box around the canvas, in pixels (more than anti-aliasing reaches).
+pub const CLIP_MARGIN: f64 = 64.0;
+/// The margin of the box whose pixels a shape can touch: anti-aliasing reaches one pixel.
+const SEE_MARGIN: f64 = 1.0;
+/// How many times a curve straddling the clip box is split in two.
+pub const MAX_DEPTH: u32 = 160;
+/// The largest stroke reach, in device pixels, the clip allows for.
+pub const MAX_REACH: f64 = 1e15;
+/// Terms of the f32 point mapping above this could overflow or cancel in tiny-skia's math.
+const TERM_LIMIT: f64 = 1e18;
+
+type P = (f64, f64);
+
+/// An axis-aligned box in device pixels.
+#[derive(Debug, Clone, Copy)]
+struct Area {
+    l: f64,
+    t: f64,
+    r: f64,
+    b: f64,
+}
+
+impl Area {
+    /// The canvas `0..w x 0..h` grown by `m` on every side.
+    fn around(w: u32, h: u32, m: f64) -> Area {
+        Area {
+            l: -m,
+            t: -m,
+            r: w as f64 + m,
+            b: h as f64 + m,
+        }
+    }
+
+    /// The bounding box of points.
+    fn of(pts: &[P]) -> Area {
+        let mut a = Area {
+            l: f64::INFINITY,
+            t: f64::INFINITY,
+            r: f64::NEG_INFINITY,
+            b: f64::NEG_INFINITY,
+        };
+        for &(x, y) in pts {
+            a.l = a.l.min(x);
+            a.t = a.t.min(y);
+            a.r = a.r.max(x);
+            a.b = a.b.max(y);
+        }
+        a
+    }
+
+    fn grow(self, m: f64) -> Area {
+        Area {
+            l: self.l - m,
+            t: self.t - m,
+            r: self.r + m,
+            b: self.b + m,
+        }
+    }
+
+    fn holds(&self, o: &Area) -> bool {
+        o.l >= self.l && o.t >= self.t && o.r <= self.r && o.b <= self.b
+    }
+
+    fn meets(&self, o: &Area) -> bool {
+        o.l <= self.r && o.r >= self.l && o.t <= self.b && o.b >= self.t
+    }
+
+    /// The four half-planes, as (axis is y, bound, keep values at most the bound).
+    fn planes(&self) -> [(bool, f64, bool); 4] {
+        [
+            (false, self.l, false),
+            (false, self.r, true),
+            (true, self.t, false),
+            (true, self.b, true),
+        ]
+    }
+}
+
+/// A path point with the controls of the cubic that ends there (`None`: a line ends there).
+#[derive(Debug, Clone, Copy)]
+struct V {
+    p: P,
+    c: Option<(P, P)>,
+}
+
+/// A subpath in device space, in f64.
+#[derive(Debug)]
+struct Sub {
+    pts: Vec<V>,
+    closed: bool,
+}
+
+/// What the shape turned into.
+#[derive(Debug)]
+enum Kind {
+    Same,
+    Fill(FillRule),
+    Stroke(Stroke),
+}
+
+/// A shape tiny-skia can draw safely: a path, how to paint it, and its transform.
+#[derive(Debug)]
+pub(crate) struct Safe<'a> {
+    path: Cow<'a, Path>,
+    kind: Kind,
+    transform: Transform,
+}
+
+impl<'a> Safe<'a> {
+    /// The path to draw.
+    pub(crate) fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// How to paint it, given the shape asked for.
+    pub(crate) fn shape<'s>(&'s self, asked: &Shape<'s>) -> Shape<'s> {
+        match &self.kind {
+            Kind::Same => asked.clone(),
+            Kind::Fill(rule) => Shape::Fill(*rule),
+            Kind::Stroke(s) => Shape::Stroke(s),
+        }
+    }
+
+    /// The transform to draw it under.
+    pub(crate) fn transform(&self) -> Transform {
+        self.transform
+    }
+}
+
+/// Makes `path` under `ts`, painted as `shape` on a `w x h` canvas, safe to draw; `None` when
+/// it draws nothing (a point outside f32 range in device space, or nothing left near the
+/// canvas). When the path is replaced by one in device space, the paint's shader is mapped
+/// with it (as tiny-skia itself does before drawing).
+pub(crate) fn make_safe<'a>(
+    path: &'a Path,
+    shape: &Shape<'_>,
+    ts: Transform,
+    paint: &mut tiny_skia::Paint<'_>,
+    w: u32,
+    h: u32,
+) -> Option<Safe<'a>> {
+    let pass = Area::around(w, h, PASS);
+    let reach = match shape {
+        Shape::Fill(_) => 0.0,
+        Shape::Stroke(s) => stroke_reach(s, ts),
+    };
+    if pass.holds(&quick_bounds(path, ts)?.grow(reach)) {
+        return Some(Safe {
+            path: Cow::Borrowed(path),
+            kind: Kind::Same,
+            transform: ts,
+        });
+    }
+    let subs = to_device(path, ts)?;
+    match shape {
+        Shape::Fill(rule) => {
+            let clipped = clip_fill(&subs, w, h)?;
+            paint.shader.transform(ts);
+            Some(device(clipped, Kind::Fill(*rule)))
+        }
+        Shape::Stroke(s) => {
+            let clipped = clip_stroke(&subs, reach, w, h)?;
+            if let Some(coverage) = hairline(s, ts) {
+                // The clipped device path, under the identity, with the width that gives the
+                // same hairline coverage.
+                let width = if s.width == 0.0 { 0.0 } else { coverage };
+                paint.shader.transform(ts);
+                return Some(device(
+                    clipped,
+                    Kind::Stroke(Stroke {
+                        width,
+                        ..(*s).clone()
+                    }),
+                ));
+            }
+            let inv = ts.invert()?;
+            let local = clipped.transform(inv)?;
+            let outline = local.stroke(s, PathStroker::compute_resolution_scale(&ts))?;
+            let subs = to_device(&outline, ts)?;
+            let clipped = clip_fill(&subs, w, h)?;
+            paint.shader.transform(ts);
+            Some(device(clipped, Kind::Fill(FillRule::Winding)))
+        }
+    }
+}
+
+fn device(path: Path, kind: Kind) -> Safe<'static> {
+    Safe {
+        path: Cow::Owned(path),
+        kind,
+        transform: Transform::identity(),
+    }
+}
+
+/// The device bounds of the path, from its local bounds' corners, or `None` when a point
+/// leaves f32 range. Infinite when tiny-skia's own f32 mapping could overflow on the way.
+fn quick_bounds(path: &Path, ts: Transform) -> Option<Area> {
+    let b = path.bounds();
+    let m = [ts.sx, ts.kx, ts.ky, ts.sy].map(|v| (v as f64).abs());
+    let big = [b.left(), b.top(), b.right(), b.bottom()]
+        .iter()
+        .fold(0.0f64, |acc, v| acc.max((*v as f64).abs()));
+    let corners = [
+        (b.left(), b.top()),
+        (b.right(), b.top()),
+        (b.right(), b.bottom()),
+        (b.left(), b.bottom()),
+    ]
+    .map(|(x, y)| map(ts, x, y));
+    if corners.iter().any(|&(x, y)| !fits_f32(x) || !fits_f32(y)) {
+        return None;
+    }
+    if (m.iter().sum::<f64>()) * big > TERM_LIMIT {
+        return Some(Area::of(&[(f64::NEG_INFINITY, f64::NEG_INFINITY)]));
+    }
+    Some(Area::of(&corners))
+}
+
+fn map(ts: Transform, x: f32, y: f32) -> P {
+    let (x, y) = (x as f64, y as f64);
+    (
+        ts.sx as f64 * x + ts.kx as f64 * y + ts.tx as f64,
+        ts.ky as f64 * x + ts.sy as f64 * y + ts.ty as f64,
+    )
+}
+
+/// True when `v` converts to a finite f32.
+pub fn fits_f32(v: f64) -> bool {
+    (v as f32).is_finite()
+}
+
+/// How far, in device pixels, a stroke's paint reaches from its path: half the width times
+/// the longest join or cap (the miter limit for miter joins, √2 for square caps), stretched by
+/// the transform's Frobenius norm (at least its largest singular value), plus anti-aliasing.
+fn stroke_reach(s: &Stroke, ts: Transform) -> f64 {
+    let stretch = [ts.sx, ts.kx, ts.ky, ts.sy]
+        .iter()
+        .map(|v| (*v as f64).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let joins = (s.miter_limit as f64).max(std::f64::consts::SQRT_2);
+    let r = (s.width.max(1.0) as f64) * 0.5 * joins * stretch + 2.0;
+    if r.is_nan() {
+        MAX_REACH
+    } else {
+        r.min(MAX_REACH)
+    }
+}
+
+/// tiny-skia's rule for a hairline stroke (`treat_as_hairline`, private there): the coverage
+/// for a stroke thinner than a device pixel, `None` for a wide one.
+fn hairline(s: &Stroke, ts: Transform) -> Option<f32> {
+    if s.width == 0.0 {
+        return Some(1.0);
+    }
+    let fast_len = |x: f32, y: f32| {
+        let (a, b) = (x.abs().max(y.abs()), x.abs().min(y.abs()));
+        a + b * 0.5
+    };
+    let len0 = fast_len(ts.sx * s.width, ts.ky * s.width);
+    let len1 = fast_len(ts.kx * s.width, ts.sy * s.width);
+    (len0 <= 1.0 && len1 <= 1.0).then_some((len0 + len1) * 0.5)
+}
+
+/// The path's subpaths in device space, in f64; `None` when a point leaves f32 range.
+fn to_device(path: &Path, ts: Transform) -> Option<Vec<Sub>> {
+    let mut subs: Vec<Sub> = Vec::new();
+    let mut last = (0.0, 0.0);
+    let mut start = (0.0, 0.0);
+    let check = |x: f32, y: f32| {
+        let p = map(ts, x, y);
+        (fits_f32(p.0) && fits_f32(p.1)).then_some(p)
+    };
+    for seg in path.segments() {
+        let v = match seg {
+            PathSegment::MoveTo(a) => {
+                let p = check(a.x, a.y)?;
+                subs.push(Sub {
+                    pts: Vec::new(),
+                    closed: false,
+                });
+                start = p;
+                V { p, c: None }
+            }
+            PathSegment::LineTo(a) => V {
+                p: check(a.x, a.y)?,
+                c: None,
+            },
+            PathSegment::QuadTo(a, b) => {
+                // Elevated to the equal cubic.
+                let (q, p) = (check(a.x, a.y)?, check(b.x, b.y)?);
+                let c1 = (
+                    last.0 + 2.0 / 3.0 * (q.0 - last.0),
+                    last.1 + 2.0 / 3.0 * (q.1 - last.1),
+                );
+                let c2 = (p.0 + 2.0 / 3.0 * (q.0 - p.0), p.1 + 2.0 / 3.0 * (q.1 - p.1));
+                V {
+                    p,
+                    c: Some((c1, c2)),
+                }
+            }
+            PathSegment::CubicTo(a, b, c) => V {
+                p: check(c.x, c.y)?,
+                c: Some((check(a.x, a.y)?, check(b.x, b.y)?)),
+            },
+            PathSegment::Close => {
+                if let Some(s) = subs.last_mut() {
+                    s.closed = true;
+                }
+                last = start;
+                continue;
+            }
+        };
+        last = v.p;
+        if let Some(s) = subs.last_mut() {
+            s.pts.push(v);
+        }
+    }
+    Some(subs)
+}
+
+/// Replaces each cubic of `pts` that is not inside `keep` by pieces that are, or by chords
+/// where the hull misses `see` (see the module doc). The first point is kept as it is.
+fn tame_curves(pts: &[V], see: &Area, keep: &Area) -> Vec<V> {
+    let mut out = Vec::with_capacity(pts.len());
+    let mut prev = None;
+    for v in pts {
+        match (prev, v.c) {
+            (Some(p0), Some((c1, c2))) => tame(&[p0, c1, c2, v.p], see, keep, MAX_DEPTH, &mut out),
+            _ => out.push(*v),
+        }
+        prev = Some(v.p);
+    }
+    out
+}
+
+fn tame(c: &[P; 4], see: &Area, keep: &Area, depth: u32, out: &mut Vec<V>) {
+    let hull = Area::of(c);
+    if keep.holds(&hull) {
+        out.push(V {
+            p: c[3],
+            c: Some((c[1], c[2])),
+        });
+    } else if !see.meets(&hull) || depth == 0 {
+        out.push(V { p: c[3], c: None });
+    } else {
+        let mid = |a: P, b: P| ((a.0 + b.0) * 0.5, (a.1 + b.1) * 0.5);
+        let (ab, bc, cd) = (mid(c[0], c[1]), mid(c[1], c[2]), mid(c[2], c[3]));
+        let (abc, bcd) = (mid(ab, bc), mid(bc, cd));
+        let m = mid(abc, bcd);
+        tame(&[c[0], ab, abc, m], see, keep, depth - 1, out);
+        tame(&[m, bcd, cd, c[3]], see, keep, depth - 1, out);
+    }
+}
+
+/// Which side of a half-plane a point is on.
+fn inside(p: P, (is_y, bound, below): (bool, f64, bool)) -> bool {
+    let v = if is_y { p.1 } else { p.0 };
+    if below {
+        v <= bound
+    } else {
+        v >= bound
+    }
+}
+
+/// Where the segment `a`-`b` crosses the plane's line, interpolated from the endpoint nearer
+/// to it (so a far endpoint's magnitude does not swamp the result).
+fn cut(a: P, b: P, (is_y, bound, _): (bool, f64, bool)) -> P {
+    // (coordinate across the plane's line, coordinate along it)
+    let pick = |p: P| if is_y { (p.1, p.0) } else { (p.0, p.1) };
+    let (na, nb) = (pick(a), pick(b));
+    let (near, far) = if (na.0 - bound).abs() <= (nb.0 - bound).abs() {
+        (na, nb)
+    } else {
+        (nb, na)
+    };
+    let t = (bound - near.0) / (far.0 - near.0);
+    let along = near.1 + t * (far.1 - near.1);
+    if is_y {
+        (along, bound)
+    } else {
+        (bound, along)
+    }
+}
+
+/// Sutherland–Hodgman: the closed polygon `poly` clipped to one half-plane. Cubic edges are
+/// inside the box (see [`tame_curves`]) and pass through.
+fn clip_polygon(poly: &[V], plane: (bool, f64, bool)) -> Vec<V> {
+    let Some(last) = poly.last() else {
+        return Vec::new();
+    };
+    let mut out = Vec::with_capacity(poly.len() + 4);
+    let mut prev = last.p;
+    for v in poly {
+        let (pi, ci) = (inside(prev, plane), inside(v.p, plane));
+        if v.c.is_some() || (pi && ci) {
+            out.push(*v);
+        } else if ci {
+            out.push(V {
+                p: cut(prev, v.p, plane),
+                c: None,
+            });
+            out.push(*v);
+        } else if pi {
+            out.push(V {
+                p: cut(prev, v.p, plane),
+                c: None,
+            });
+        }
+        prev = v.p;
+    }
+    out
+}
+
+/// Every subpath closed (as a fill closes it) and clipped to the box around the canvas.
+fn clip_fill(subs: &[Sub], w: u32, h: u32) -> Option<Path> {
+    let see = Area::around(w, h, SEE_MARGIN);
+    let keep = Area::around(w, h, CLIP_MARGIN);
+    let mut pb = PathBuilder::new();
+    for sub in subs {
+        if sub.pts.len() < 2 {
+            continue;
+        }
+        let mut poly = tame_curves(&sub.pts, &see, &keep);
+        for plane in keep.planes() {
+            poly = clip_polygon(&poly, plane);
+        }
+        if poly.len() < 2 {
+            continue;
+        }
+        pb.move_to(poly[0].p.0 as f32, poly[0].p.1 as f32);
+        for v in &poly[1..] {
+            push(&mut pb, v);
+        }
+        if poly[0].c.is_some() {
+            push(&mut pb, &poly[0]);
+        }
+        pb.close();
+    }
+    pb.finish()
+}
+
+fn push(pb: &mut PathBuilder, v: &V) {
+    let f = |p: P| (p.0 as f32, p.1 as f32);
+    let (x, y) = f(v.p);
+    match v.c {
+        None => pb.line_to(x, y),
+        Some((a, b)) => {
+            let ((ax, ay), (bx, by)) = (f(a), f(b));
+            pb.cubic_to(ax, ay, bx, by, x, y)
+        }
+    }
+}
+
+/// The segment `a`-`b` clipped to the box: its ends, and whether each is an original end.
+fn clip_segment(mut a: P, mut b: P, keep: &Area) -> Option<(P, P, bool, bool)> {
+    let (mut a_kept, mut b_kept) = (true, true);
+    for plane in keep.planes() {
+        match (inside(a, plane), inside(b, plane)) {
+            (true, true) => {}
+            (false, false) => return None,
+            (false, true) => {
+                a = cut(a, b, plane);
+                a_kept = false;
+            }
+            (true, false) => {
+                b = cut(a, b, plane);
+                b_kept = false;
+            }
+        }
+    }
+    Some((a, b, a_kept, b_kept))
+}
+
+/// The path with everything farther than `reach` (plus a margin) from the canvas cut away;
+/// a subpath cut in pieces becomes open pieces (see the module doc).
+fn clip_stroke(subs: &[Sub], reach: f64, w: u32, h: u32) -> Option<Path> {
+    let see = Area::around(w, h, SEE_MARGIN + reach);
+    let keep = Area::around(w, h, SEE_MARGIN + reach + CLIP_MARGIN);
+    let mut pb = PathBuilder::new();
+    for sub in subs {
+        let Some(first) = sub.pts.first() else {
+            continue;
+        };
+        let mut pts = tame_curves(&sub.pts, &see, &keep);
+        if sub.closed {
+            pts.push(V {
+                p: first.p,
+                c: None,
+            });
+        }
+        let mut pieces: Vec<Vec<V>> = Vec::new();
+        let mut cur: Vec<V> = Vec::new();
+        let mut broke = false;
+        if keep.holds(&Area::of(&[first.p])) {
+            cur.push(pts[0]);
+        }
+        for pair in pts.windows(2) {
+            let (a, v) = (pair[0].p, pair[1]);
+            if v.c.is_some() {
+                cur.push(v); // a cubic inside the box; its start was kept
+                continue;
+            }
+            match clip_segment(a, v.p, &keep) {
+                None => {
+                    broke = true;
+                    pieces.push(std::mem::take(&mut cur));
+                }
+                Some((p, q, a_kept, b_kept)) => {
+                    if !a_kept || cur.is_empty() {
+                        if !a_kept {
+                            broke = true;
+                        }
+                        pieces.push(std::mem::take(&mut cur));
+                        cur.push(V { p, c: None });
+                    }
+                    cur.push(V { p: q, c: None });
+                    if !b_kept {
+                        broke = true;
+                        pieces.push(std::mem::take(&mut cur));
+                    }
+                }
+            }
+        }
+        pieces.push(cur);
+        pieces.retain(|p| p.len() >= 2);
+        if sub.closed && !broke {
+            if let Some(p) = pieces.first_mut() {
+                p.pop(); // the closing line is the close
+                emit(&mut pb, p, true);
+            }
+            continue;
+        }
+        if sub.closed && pieces.len() > 1 {
+            // The last piece runs into the first through the start point: join them there.
+            let starts = pieces[0][0].p == first.p;
+            let ends = pieces.last().and_then(|p| p.last()).map(|v| v.p) == Some(first.p);
+            if starts && ends {
+                let head = pieces.remove(0);
+                if let Some(tail) = pieces.last_mut() {
+                    tail.extend_from_slice(&head[1..]);
+                }
+            }
+        }
+        for p in &pieces {
+            emit(&mut pb, p, false);
+        }
+    }
+    pb.finish()
+}
+
+fn emit(pb: &mut PathBuilder, piece: &[V], close: bool) {
+    let Some(first) = piece.first() else { return };
+    pb.move_to(first.p.0 as f32, first.p.1 as f32);
+    for v in &piece[1..] {
+        push(pb, v);
+    }
+    if close {
+        pb.close();
+    }
+}
