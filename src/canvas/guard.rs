@@ -29,8 +29,10 @@
 //!   is clipped as a fill. The reach is capped at [`MAX_REACH`] pixels: a miter longer than
 //!   that is cut (a named approximation on absurd miter limits).
 //!
-//! Where the f64 clip meets a line whose two ends are both farther than ~1e16 px from the
-//! canvas, the visible part's position carries f64 rounding (Skia's own f32 math is coarser).
+//! The clip computes where an edge crosses the box from the line's equation with a fused
+//! difference of products, so an edge whose two ends are both 1e30 px away still lands
+//! within f64 rounding of where its f32 ends put it (tested against the same lines drawn
+//! with near ends).
 
 use super::composite::Shape;
 use std::borrow::Cow;
@@ -404,24 +406,26 @@ fn inside(p: P, (is_y, bound, below): (bool, f64, bool)) -> bool {
     }
 }
 
-/// Where the segment `a`-`b` crosses the plane's line, interpolated from the endpoint nearer
-/// to it (so a far endpoint's magnitude does not swamp the result).
+/// Where the segment `a`-`b` crosses the plane's line. From the line's equation
+/// `y (bx-ax) = x (by-ay) + (ay bx - ax by)`, with the constant term computed to an ulp by
+/// Kahan's fused difference of products: the crossing stays accurate to well under a pixel
+/// even when both ends are 1e30 away on opposite sides (plain interpolation from an end would
+/// be off by 1e14 px there).
 fn cut(a: P, b: P, (is_y, bound, _): (bool, f64, bool)) -> P {
-    // (coordinate across the plane's line, coordinate along it)
-    let pick = |p: P| if is_y { (p.1, p.0) } else { (p.0, p.1) };
-    let (na, nb) = (pick(a), pick(b));
-    let (near, far) = if (na.0 - bound).abs() <= (nb.0 - bound).abs() {
-        (na, nb)
-    } else {
-        (nb, na)
-    };
-    let t = (bound - near.0) / (far.0 - near.0);
-    let along = near.1 + t * (far.1 - near.1);
+    let c = diff_of_products(a.1, b.0, a.0, b.1);
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     if is_y {
-        (along, bound)
+        ((bound * dx - c) / dy, bound)
     } else {
-        (bound, along)
+        (bound, (bound * dy + c) / dx)
     }
+}
+
+/// `p*q - r*s` with one rounding's accuracy (Kahan's algorithm with fused multiply-adds).
+fn diff_of_products(p: f64, q: f64, r: f64, s: f64) -> f64 {
+    let rs = r * s;
+    let err = (-r).mul_add(s, rs); // rs - r*s, exactly
+    p.mul_add(q, -rs) + err
 }
 
 /// Sutherland–Hodgman: the closed polygon `poly` clipped to one half-plane. Cubic edges are
@@ -598,5 +602,150 @@ fn emit(pb: &mut PathBuilder, piece: &[V], close: bool) {
     }
     if close {
         pb.close();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::Context;
+
+    fn data(x: &Context) -> Vec<u8> {
+        x.pixmap().unwrap().data().to_vec()
+    }
+
+    fn both(f: impl Fn(&mut Context, f64)) -> (Vec<u8>, Vec<u8>) {
+        // `f(x, k)` draws with the far geometry at distance k: a modest k (tiny-skia alone) and
+        // a huge one (through the clip) must give the same pixels.
+        let mut a = Context::with_size(64, 48);
+        let mut b = Context::with_size(64, 48);
+        f(&mut a, 500.0);
+        f(&mut b, 1e30);
+        (data(&a), data(&b))
+    }
+
+    #[test]
+    fn a_huge_rect_fills_exactly_the_visible_part() {
+        let (a, b) = both(|x, k| {
+            x.set_fill_style("#3a7");
+            x.fill_rect(0.0, 73.5, 30.5, -k); // the property test's first find
+            x.rotate(0.3);
+            x.fill_rect(10.25, -k, 7.5, 2.0 * k);
+        });
+        assert_eq!(a, b);
+        assert!(a.iter().any(|&v| v != 0), "something was drawn");
+    }
+
+    /// `a + k * d`: a point far along a fixed ray, so the lines through it are the same
+    /// lines for every k (up to f32 rounding of the far point).
+    fn far(a: (f64, f64), d: (f64, f64), k: f64) -> (f64, f64) {
+        (a.0 + k * d.0, a.1 + k * d.1)
+    }
+
+    /// At most a level of difference (f32 rounding of the far points), on few pixels.
+    fn close(a: &[u8], b: &[u8]) {
+        let diff: Vec<u8> = a.iter().zip(b).map(|(p, q)| p.abs_diff(*q)).collect();
+        let worst = diff.iter().max().copied().unwrap_or(0);
+        let n = diff.iter().filter(|&&d| d > 0).count();
+        assert!(worst <= 1 && n <= 8, "worst {worst}, {n} channels differ");
+        assert!(a.iter().any(|&v| v != 0), "something was drawn");
+    }
+
+    #[test]
+    fn wedges_with_far_vertices_keep_their_winding() {
+        for evenodd in [false, true] {
+            let (a, b) = both(|x, k| {
+                let p = (30.0, 20.0);
+                for (d, e) in [((1.0, 0.2), (0.1, 1.0)), ((-0.3, 1.0), (1.0, 0.6))] {
+                    x.move_to(p.0, p.1);
+                    let (b, c) = (far(p, d, k), far(p, e, k));
+                    x.line_to(b.0, b.1);
+                    x.line_to(c.0, c.1);
+                    x.close_path();
+                }
+                x.rect(40.0, 30.0, 10.0, 10.0);
+                if evenodd {
+                    x.fill_with(crate::canvas::FillRule::EvenOdd)
+                } else {
+                    x.fill()
+                }
+            });
+            close(&a, &b);
+        }
+    }
+
+    #[test]
+    fn a_long_stroke_is_cut_where_it_cannot_be_seen() {
+        for cap in ["butt", "round", "square"] {
+            let (a, b) = both(|x, k| {
+                x.set_line_width(6.0);
+                x.set_line_cap(cap);
+                let (p, q) = ((10.0, 10.0), (30.0, 25.0));
+                let s = far(p, (-1.0, -0.3), k);
+                let e = far(q, (1.0, 0.4), k);
+                x.move_to(s.0, s.1);
+                x.line_to(p.0, p.1);
+                x.line_to(q.0, q.1);
+                x.line_to(e.0, e.1);
+                x.move_to(20.0, 30.0);
+                x.line_to(20.0, 30.0 + k);
+                x.stroke();
+                x.set_line_width(0.5); // a hairline
+                x.begin_path();
+                x.move_to(-k, -k);
+                x.line_to(k, k);
+                x.stroke();
+            });
+            close(&a, &b);
+        }
+    }
+
+    #[test]
+    fn a_closed_stroke_keeps_its_join_at_the_start() {
+        let (a, b) = both(|x, k| {
+            x.set_line_width(8.0);
+            let p = (30.0, 20.0); // a miter here, on the canvas
+            let (q, r) = (far(p, (1.0, 0.05), k), far(p, (0.05, -1.0), k));
+            x.move_to(p.0, p.1);
+            x.line_to(q.0, q.1);
+            x.line_to(r.0, r.1);
+            x.close_path();
+            x.stroke();
+        });
+        close(&a, &b);
+    }
+
+    #[test]
+    fn huge_arcs_draw_their_visible_part() {
+        // A circle of radius 1e15 whose edge passes through the canvas: its visible part is a
+        // straight edge (to far below a pixel), so the fill is the half-plane x < 32.
+        let mut x = Context::with_size(64, 48);
+        x.arc(32.0 - 1e15, 24.0, 1e15, 0.0, 7.0, false);
+        x.fill();
+        let mut y = Context::with_size(64, 48);
+        y.fill_rect(0.0, 0.0, 32.0, 48.0);
+        assert_eq!(data(&x), data(&y));
+    }
+
+    #[test]
+    fn device_points_past_f32_draw_nothing() {
+        let mut x = Context::with_size(16, 16);
+        x.scale(1e30, 1e30);
+        x.fill_rect(-1e10, -1e10, 2e10, 2e10); // 1e40 in device space
+        x.fill_rect(0.0, 0.0, 1e300, 1.0);
+        x.begin_path();
+        x.move_to(0.0, 0.0);
+        x.line_to(1e10, 1e10);
+        x.set_line_width(1e-31);
+        x.stroke();
+        assert!(data(&x).iter().all(|&v| v == 0));
+        // In Chrome (Skia) these are rejected too; a finite 1e30 rect fills the canvas.
+        x.reset_transform();
+        x.fill_rect(-1e30, -1e30, 2e30, 2e30);
+        assert!(x
+            .pixmap()
+            .unwrap()
+            .pixels()
+            .iter()
+            .all(|p| p.alpha() == 255));
     }
 }
