@@ -88,3 +88,65 @@ fn clap_rejects_unknown_flags_with_usage() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("--bogus"));
 }
+
+/// A full disk: a small tmpfs mounted for the test (root only; skipped with the reason
+/// otherwise). The capture fails with one line naming ENOSPC and a non-zero exit; the frames
+/// written before it are kept whole, and no partial PNG is left (capture writes each frame to
+/// a `.png.partial` file and renames it).
+#[test]
+fn full_disk() {
+    let base = std::env::temp_dir().join(format!("dweet-cli-full-{}", std::process::id()));
+    let probe = base.join("probe");
+    let o = dweet(&[
+        "capture",
+        "default",
+        "--frames",
+        "0",
+        "--out",
+        probe.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let frame_size = std::fs::metadata(probe.join("default-000000.png"))
+        .unwrap()
+        .len();
+    let mnt = base.join("mnt");
+    std::fs::create_dir_all(&mnt).unwrap();
+    let size = format!("size={}", frame_size * 5 / 2);
+    let m = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", &size, "tmpfs"])
+        .arg(&mnt)
+        .output();
+    match m {
+        Ok(m) if m.status.success() => {}
+        other => {
+            eprintln!("full_disk skipped: cannot mount a tmpfs here ({other:?})");
+            let _ = std::fs::remove_dir_all(&base);
+            return;
+        }
+    }
+    let o = dweet(&[
+        "capture",
+        "default",
+        "--frames",
+        "0..8",
+        "--out",
+        mnt.to_str().unwrap(),
+    ]);
+    let names: Vec<String> = std::fs::read_dir(&mnt)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    let pngs: Vec<tiny_skia::Pixmap> = names
+        .iter()
+        .filter(|n| n.ends_with(".png"))
+        .map(|n| tiny_skia::Pixmap::load_png(mnt.join(n)).expect("a kept frame is a whole PNG"))
+        .collect();
+    let _ = Command::new("umount").arg(&mnt).status();
+    let _ = std::fs::remove_dir_all(&base);
+    assert_one_line_error(&o, "No space left on device");
+    assert!(!pngs.is_empty() && pngs.len() < 8, "{names:?}");
+    assert!(
+        names.iter().all(|n| n.ends_with(".png")),
+        "no partial file left: {names:?}"
+    );
+}

@@ -1,0 +1,97 @@
+//! A dweet that panics in its first frame, on one frame, or on every frame: the runner keeps
+//! going, capture reports each distinct message once and counts repeats, and 100k panicking
+//! frames leak nothing.
+
+use dweet::runner::ErrorLog;
+use dweet::{Context, Runner};
+use std::process::Command;
+
+fn rss_kib() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: u64 = s.split_whitespace().nth(1)?.parse().ok()?;
+    Some(pages * 4)
+}
+
+#[test]
+fn first_frame_panic_then_the_dweet_runs_on() {
+    let mut r = Runner::new(Box::new(|_t: f64, x: &mut Context| {
+        if x.frame() == 1 {
+            panic!("first frame");
+        }
+        x.fill_rect(x.frame() as f64, 0.0, 1.0, 1.0);
+    }));
+    let e = r.step().error.expect("the first call panics");
+    assert!(e.starts_with("first frame"), "{e}");
+    r.run_to(10, |f| assert!(f.error.is_none()));
+    assert_eq!(
+        r.context().pixmap().unwrap().pixel(9, 0).unwrap().alpha(),
+        255
+    );
+}
+
+#[test]
+fn a_hundred_thousand_panicking_frames_leak_nothing() {
+    let mut r = Runner::new(Box::new(|t: f64, x: &mut Context| {
+        x.fill_rect(0.0, 0.0, 2.0, 2.0);
+        panic!("always, t>{}", t.floor().min(0.0)); // the same message, from a formatted panic
+    }));
+    let mut log = ErrorLog::default();
+    let mut printed = 0;
+    let mut step = |r: &mut Runner, n: u64| {
+        for _ in 0..n {
+            let e = r.step().error.expect("every call panics");
+            printed += log.record(&e).is_some() as u64;
+        }
+    };
+    step(&mut r, 2_000); // warm up allocator pools
+    let before = rss_kib();
+    step(&mut r, 100_000);
+    let after = rss_kib();
+    assert_eq!(r.next_frame(), 102_000);
+    assert_eq!(log.total(), 102_000);
+    if let (Some(b), Some(a)) = (before, after) {
+        assert!(
+            a <= b + 2048,
+            "resident memory grew from {b} KiB to {a} KiB"
+        );
+    }
+    // Printed: the message, then at 10, 100, 1000, 10^4 and 10^5 repeats.
+    assert_eq!(printed, 6);
+}
+
+/// Not run by itself: the child process of `capture_counts_repeats`.
+#[test]
+#[ignore]
+fn child_capture_of_a_panicking_dweet() {
+    let mode = std::env::var("DWEET_PANIC_MODE").unwrap_or_default();
+    let mut r = Runner::new(Box::new(move |_t: f64, x: &mut Context| {
+        if mode == "every" || x.frame() == 1 {
+            panic!("boom");
+        }
+    }));
+    let dir = std::env::temp_dir().join(format!("dweet-panics-{}", std::process::id()));
+    let paths = dweet::capture::capture(&mut r, "p", &[1999], &dir, false, |_| {}).unwrap();
+    assert_eq!(paths.len(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn capture_counts_repeats() {
+    for (mode, lines) in [("every", 4), ("first", 1)] {
+        let o = Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--exact",
+                "child_capture_of_a_panicking_dweet",
+                "--ignored",
+                "--nocapture",
+            ])
+            .env("DWEET_PANIC_MODE", mode)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{err}");
+        let reports: Vec<&str> = err.lines().filter(|l| l.contains("boom")).collect();
+        // 2000 panics: the message once, then at 10, 100 and 1000 repeats.
+        assert_eq!(reports.len(), lines, "{mode}: {reports:#?}");
+    }
+}
