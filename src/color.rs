@@ -511,6 +511,22 @@ mod tests {
     }
 
     #[test]
+    fn signed_zero_and_huge_channels() {
+        // -0|0 is 0 and prints "0"; 1e300|0 is 0 (a multiple of 2^32); an alpha of -0
+        // prints "0" and one of 1e300 prints "1e+300", which CSS clamps to 1.
+        assert_eq!(R(-0.0, 1e300, -1e300, -0.0).to_string(), "rgba(0,0,0,0)");
+        assert_eq!(R(1.0, 2.0, 3.0, 1e300).to_string(), "rgba(1,2,3,1e+300)");
+        assert_eq!(
+            R(1.0, 2.0, 3.0, 1e300).to_color(),
+            Some(Color::rgba8(1, 2, 3, 255))
+        );
+        assert_eq!(
+            R(-0.0, 0.0, 0.0, -0.0).to_color(),
+            Some(Color::rgba8(0, 0, 0, 0))
+        );
+    }
+
+    #[test]
     fn css_strings() {
         let p = parse_css_color;
         assert_eq!(p("#f00"), Some(Color::rgba8(255, 0, 0, 255)));
