@@ -37,7 +37,7 @@ pub const JS: &str = include_str!("photon.js");
 /// The registry entry.
 pub const ENTRY: Entry = Entry {
     name: "photon",
-    description: "photon mapping by random marching: a lit room and its block converging (--model dweet|cube|ideal)",
+    description: "photon mapping by random marching: a lit room and its block converging (--model dweet|cube|ideal|fast)",
     js: JS,
     build: crate::photon::build,
 };

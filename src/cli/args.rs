@@ -34,12 +34,16 @@ pub enum Command {
     ///
     /// Example: dweet brdf --model dweet --incidence 30 --rattles 1 --photons 1000000 --json
     Brdf(crate::cli::brdf::BrdfArgs),
+    /// Measure the photon dweet's speed: march steps and photons per second, display ms.
+    ///
+    /// Example: dweet bench photon --model fast --threads 2 --seconds 3 --json
+    Bench(crate::cli::bench::BenchArgs),
 }
 
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
 #[derive(Debug, Clone, Default, ClapArgs)]
 pub struct DweetFlags {
-    /// Photon model: dweet (faithful), cube, ideal.
+    /// Photon model: dweet (faithful), cube, ideal, fast (ideal in f32 lanes).
     #[arg(long, value_name = "MODEL")]
     pub model: Option<String>,
     /// Photons traced per u(t) call in headless runs.

@@ -5,6 +5,7 @@
 //! Errors print as `dweet: what went wrong: why` and exit 2; a broken pipe exits 0.
 
 pub mod args;
+pub mod bench;
 pub mod brdf;
 
 use crate::registry;
@@ -44,6 +45,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Capture(a)) => run_capture(a),
         Some(Command::List(a)) => run_list(a),
         Some(Command::Brdf(a)) => brdf::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
     }
 }
 

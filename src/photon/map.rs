@@ -17,6 +17,12 @@ use rustc_hash::FxHashMap;
 pub trait CellMap: Send + Sync + std::fmt::Debug {
     /// Adds one count to `cell` (`u[k]|=z,u[k]++`).
     fn add(&mut self, cell: Cell);
+    /// Adds one count to each of `cells`.
+    fn add_all(&mut self, cells: &[Cell]) {
+        for &c in cells {
+            self.add(c);
+        }
+    }
     /// The count of `cell` (0 if never hit: the JavaScript's `undefined`).
     fn get(&self, cell: Cell) -> u32;
     /// Every cell with a count, sorted by key.
@@ -97,6 +103,12 @@ impl CellMap for DenseGrid {
                 let c = self.outside.entry(cell).or_insert(0);
                 *c = c.saturating_add(1);
             }
+        }
+    }
+
+    fn add_all(&mut self, cells: &[Cell]) {
+        for &c in cells {
+            self.add(c);
         }
     }
 

@@ -4,12 +4,13 @@
 //! The parts, top-down:
 //! - [`scene`]: the room, block, light and camera, and the dweet's bitwise solid test;
 //! - [`march`]: the kernel, one photon's flight with rattles and absorption;
-//! - [`models`]: how a step is chosen (`dweet`, `cube`, `ideal`);
+//! - [`models`]: how a step is chosen (`dweet`, `cube`, `ideal`, `fast`);
 //! - [`crate::jsmath`]: V8's `Math.sin`, bit for bit, for the `dweet` model's PRNG;
 //! - [`map`]: the counts, in a dense grid or a hash map;
 //! - [`camera`]: the pixel → cell table, marched once;
 //! - [`tone`]: count → grey → ink;
-//! - [`brdf`]: the instrument that measures what a flat surface does with photons.
+//! - [`brdf`]: the instrument that measures what a flat surface does with photons;
+//! - [`bench`]: the speed measurements of `dweet bench photon`.
 //!
 //! [`PhotonDweet`] is the [`Dweet`]: each `u(t)` call traces a fixed number of photons
 //! (default [`DEFAULT_PHOTONS`], one per pixel as in the dweet) and redraws every pixel. With
@@ -20,10 +21,11 @@
 //!
 //! In a live window ([`Dweet::set_live_budget`]) a frame instead spends the time it is given on
 //! photons, in batches, so it converges as fast as the machine allows; headless frames never
-//! do, so they depend only on the frame number and the settings. The `cube` and `ideal` models
+//! do, so they depend only on the frame number and the settings. The `cube`, `ideal` and `fast` models
 //! seed each photon from its index and trace batches on a thread pool; counts are integers added
 //! in any order, so the pixels are the same for any thread count.
 
+pub mod bench;
 pub mod brdf;
 pub mod camera;
 pub mod map;
@@ -236,8 +238,15 @@ impl PhotonDweet {
     pub fn trace(&mut self, n: u64) {
         match self.cfg.model {
             ModelKind::Dweet => self.trace_dweet(n),
-            ModelKind::Cube => self.trace_batched(n, |seed, i| CubeModel::new(seed, i)),
-            ModelKind::Ideal => self.trace_batched(n, |seed, i| IdealModel::new(seed, i)),
+            ModelKind::Cube => self.trace_scalar(n, CubeModel::new),
+            ModelKind::Ideal => self.trace_scalar(n, IdealModel::new),
+            ModelKind::Fast => {
+                let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
+                self.trace_batches(n, |from, to, hits| {
+                    let t = models::fast::trace_range(&scene, seed, from, to, limits, hits);
+                    (t.steps, t.capped)
+                })
+            }
         }
     }
 
@@ -278,9 +287,45 @@ impl PhotonDweet {
         }
     }
 
-    /// The cube and ideal models: batches of photons seeded by index, on the thread pool.
-    fn trace_batched<M: Model>(&mut self, n: u64, make: impl Fn(u64, u64) -> M + Sync) {
-        let (limits, seed, scene) = (self.limits(), self.cfg.seed, &self.scene);
+    /// The cube and ideal models: the scalar f64 kernel over each batch.
+    fn trace_scalar<M: Model>(&mut self, n: u64, make: impl Fn(u64, u64) -> M + Sync) {
+        let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
+        self.trace_batches(n, |from, to, hits| {
+            let (mut steps, mut capped) = (0, 0);
+            for i in from..to {
+                let mut m = make(seed, i);
+                let (off, step) = m.emit();
+                let l = scene.light;
+                let start = [l[0] + off[0], l[1] + off[1], l[2] + off[2]];
+                let f = fly(
+                    |p| scene.solid(p),
+                    &mut m,
+                    start,
+                    step,
+                    limits,
+                    |e| {
+                        if let Event::Hit(p) = e {
+                            hits.push(cell_of(p));
+                        }
+                        true
+                    },
+                );
+                steps += f.steps;
+                capped += (f.end == march::End::StepCap) as u64;
+            }
+            (steps, capped)
+        });
+    }
+
+    /// Photons `emitted..emitted + n` in batches of [`BATCH`] on the thread pool: `run(from, to,
+    /// hits)` traces one batch, pushes the cell of every landing and returns (steps, capped).
+    /// Batches depend only on photon indices, and counts are integers added in any order, so
+    /// the map is the same for any thread count.
+    fn trace_batches(
+        &mut self,
+        n: u64,
+        run: impl Fn(u64, u64, &mut Vec<march::Cell>) -> (u64, u64) + Sync,
+    ) {
         let first = self.emitted;
         let batches: Vec<(u64, u64)> = (0..n.div_ceil(BATCH))
             .map(|b| (first + b * BATCH, (first + n).min(first + (b + 1) * BATCH)))
@@ -289,36 +334,14 @@ impl PhotonDweet {
             batches
                 .par_iter()
                 .map(|&(from, to)| {
-                    let (mut hits, mut steps, mut capped) = (Vec::new(), 0, 0);
-                    for i in from..to {
-                        let mut m = make(seed, i);
-                        let (off, step) = m.emit();
-                        let l = scene.light;
-                        let start = [l[0] + off[0], l[1] + off[1], l[2] + off[2]];
-                        let f = fly(
-                            |p| scene.solid(p),
-                            &mut m,
-                            start,
-                            step,
-                            limits,
-                            |e| {
-                                if let Event::Hit(p) = e {
-                                    hits.push(cell_of(p));
-                                }
-                                true
-                            },
-                        );
-                        steps += f.steps;
-                        capped += (f.end == march::End::StepCap) as u64;
-                    }
+                    let mut hits = Vec::with_capacity(4 * (to - from) as usize);
+                    let (steps, capped) = run(from, to, &mut hits);
                     (hits, steps, capped)
                 })
                 .collect()
         });
         for (hits, steps, capped) in results {
-            for c in hits {
-                self.map.add(c);
-            }
+            self.map.add_all(&hits);
             self.steps += steps;
             self.capped += capped;
         }
@@ -337,6 +360,20 @@ impl PhotonDweet {
             self.heights[i as usize] = v;
             tone::ink_column(px, w, i % w, i / w, v);
         }
+    }
+
+    /// The dweet's own pixel pass without photons: sizes and styles the canvas as `u(t)` does,
+    /// then writes every pixel from the map with the tone curve (what a frame draws after
+    /// tracing, outside the JavaScript-exact path).
+    pub fn draw_pixels(&self, x: &mut Context) {
+        x.set_canvas_width(self.scene.width as f64);
+        x.set_style("filter:invert(1");
+        self.draw(x);
+    }
+
+    /// Threads in the pool.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
     }
 
     /// Writes every pixel from the map with the tone curve.

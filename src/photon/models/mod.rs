@@ -8,11 +8,14 @@
 //!   photon: the dweet's step shape without its shortcuts.
 //! - [`ideal`]: a unit step in a uniformly random direction, with a uniformly random depth at
 //!   the first landing: the write-up's analysis, which should give Lambert's law.
+//! - [`fast`]: `ideal`'s random numbers with f32 positions, marched eight photons at a time;
+//!   `ideal` is its f64 reference.
 //!
 //! Comparing them measures what each shortcut costs (`dweet brdf`).
 
 pub mod cube;
 pub mod dweet;
+pub mod fast;
 pub mod ideal;
 
 pub use super::march::Stepper;
@@ -36,11 +39,18 @@ pub enum ModelKind {
     Cube,
     /// Unit-sphere steps, uniform depth, good PRNG.
     Ideal,
+    /// `ideal` in f32 lanes: the fast path.
+    Fast,
 }
 
 impl ModelKind {
     /// Every model, in `--model` help order.
-    pub const ALL: [ModelKind; 3] = [ModelKind::Dweet, ModelKind::Cube, ModelKind::Ideal];
+    pub const ALL: [ModelKind; 4] = [
+        ModelKind::Dweet,
+        ModelKind::Cube,
+        ModelKind::Ideal,
+        ModelKind::Fast,
+    ];
 
     /// The model's name on the command line.
     pub fn name(self) -> &'static str {
@@ -48,6 +58,7 @@ impl ModelKind {
             ModelKind::Dweet => "dweet",
             ModelKind::Cube => "cube",
             ModelKind::Ideal => "ideal",
+            ModelKind::Fast => "fast",
         }
     }
 
@@ -57,7 +68,7 @@ impl ModelKind {
             .into_iter()
             .find(|m| m.name() == s)
             .ok_or_else(|| {
-                anyhow::anyhow!("unknown model {s:?}: the models are dweet, cube, ideal")
+                anyhow::anyhow!("unknown model {s:?}: the models are dweet, cube, ideal, fast")
             })
     }
 }
@@ -111,7 +122,7 @@ mod tests {
         for m in ModelKind::ALL {
             assert_eq!(ModelKind::parse(m.name()).unwrap(), m);
         }
-        assert!(ModelKind::parse("fast")
+        assert!(ModelKind::parse("quick")
             .unwrap_err()
             .to_string()
             .contains("ideal"));

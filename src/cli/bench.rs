@@ -1,0 +1,139 @@
+//! `dweet bench photon`: the photon dweet's speed on this machine (see [`crate::photon::bench`]).
+//! Prints a short table, or `--json` with every figure and sample.
+
+use crate::photon::bench::{self, BenchConfig, BenchResult};
+use crate::photon::models::ModelKind;
+use anyhow::{bail, Context as _, Result};
+use clap::Args as ClapArgs;
+use std::io::Write;
+use std::process::ExitCode;
+
+/// `dweet bench`.
+#[derive(Debug, Clone, ClapArgs)]
+pub struct BenchArgs {
+    /// What to measure: only `photon` so far.
+    pub name: String,
+    /// Seconds of tracing, over all repeats.
+    #[arg(long, value_name = "S", default_value_t = 3.0)]
+    pub seconds: f64,
+    /// Photon model: dweet, cube, ideal or fast.
+    #[arg(long, value_name = "MODEL", default_value = "fast")]
+    pub model: String,
+    /// Worker threads (default: all cores; the dweet model is sequential).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+    /// Scene scale in cells per unit (15: a 1920-wide canvas).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub scale: u32,
+    /// Repeats of each measurement; the figures are medians.
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    pub repeats: u32,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl BenchArgs {
+    /// The measurement's settings, checked.
+    pub fn config(&self) -> Result<BenchConfig> {
+        if self.name != "photon" {
+            bail!(
+                "dweet bench measures the photon dweet only: `dweet bench photon`, not {:?}",
+                self.name
+            );
+        }
+        Ok(BenchConfig {
+            model: ModelKind::parse(&self.model).context("--model")?,
+            seconds: self.seconds,
+            threads: self.threads,
+            scale: self.scale,
+            repeats: self.repeats,
+        })
+    }
+}
+
+/// Runs `dweet bench`.
+pub fn run(a: BenchArgs) -> Result<ExitCode> {
+    let r = bench::run(&a.config()?)?;
+    let mut out = std::io::stdout().lock();
+    if a.json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&r)?)?;
+    } else {
+        write_table(&mut out, &r)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The table `dweet bench photon` prints.
+pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()> {
+    use crate::photon::si;
+    writeln!(
+        out,
+        "model {}  threads {}  scale {}  medians of {} repeats  ({})",
+        r.model,
+        r.threads,
+        r.scale,
+        r.repeats,
+        r.target_features.join(" ")
+    )?;
+    writeln!(
+        out,
+        "march steps/s {}  photons/s {}  steps/photon {:.1}",
+        si(r.steps_per_second),
+        si(r.photons_per_second),
+        r.steps_per_photon
+    )?;
+    writeln!(
+        out,
+        "display {:.2} ms/frame (pixel pass {:.2} ms + 1920x1080 display pass)",
+        r.display_ms, r.pixels_ms
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::args::{Args, Command};
+    use clap::Parser;
+
+    fn parse(v: &[&str]) -> Result<BenchArgs, clap::Error> {
+        let mut all = vec!["dweet", "bench"];
+        all.extend_from_slice(v);
+        Args::try_parse_from(all).map(|a| match a.command {
+            Some(Command::Bench(b)) => b,
+            other => panic!("bench expected, got {other:?}"),
+        })
+    }
+
+    #[test]
+    fn flags_and_checks() {
+        let c = parse(&[
+            "photon",
+            "--seconds",
+            "0.5",
+            "--model",
+            "cube",
+            "--threads",
+            "2",
+            "--json",
+        ])
+        .unwrap();
+        assert!(c.json);
+        let c = c.config().unwrap();
+        assert_eq!(
+            (c.model, c.seconds, c.threads, c.scale),
+            (ModelKind::Cube, 0.5, 2, 1)
+        );
+        assert_eq!(
+            parse(&["photon"]).unwrap().config().unwrap().model,
+            ModelKind::Fast
+        );
+        let e = parse(&["default"]).unwrap().config().unwrap_err();
+        assert!(e.to_string().contains("photon"), "{e}");
+        assert!(parse(&["photon", "--model", "x"])
+            .unwrap()
+            .config()
+            .is_err());
+        assert!(parse(&[]).is_err());
+    }
+}
