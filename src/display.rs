@@ -12,6 +12,9 @@
 use crate::canvas::{CanvasStyle, Context};
 use tiny_skia::{FilterQuality, Pixmap, PixmapPaint, Transform};
 
+mod scale;
+use scale::scale_over;
+
 /// The frame's aspect ratio on the site.
 pub const FRAME_ASPECT: f64 = 16.0 / 9.0;
 
@@ -19,6 +22,66 @@ pub const FRAME_ASPECT: f64 = 16.0 / 9.0;
 ///
 /// The result is opaque. Returns `None` only when `w` or `h` is 0.
 pub fn render_frame(x: &Context, w: u32, h: u32) -> Option<Pixmap> {
+    let mut out = Pixmap::new(w, h)?;
+    render_frame_into(x, &mut out);
+    Some(out)
+}
+
+/// [`render_frame`] into an existing pixmap, whose size is the frame's: a live view can keep
+/// one frame buffer instead of allocating (and page-faulting in) 8 MB a frame.
+///
+/// The common case, an opaque background under a canvas that is scaled, takes a fast path
+/// ([`scale::scale_over`](self)) that computes what tiny-skia's pipeline does, bit for bit (tested against
+/// [`render_frame_skia`] on random canvases), with the work per column and per row done once,
+/// and the filters through a table per channel where they allow one.
+pub fn render_frame_into(x: &Context, out: &mut Pixmap) {
+    let (w, h) = (out.width(), out.height());
+    let style = x.style();
+    match (x.pixmap(), fast_path(x, w, h)) {
+        (Some(src), Some((scale, box_h))) => {
+            let bg = style.background.unwrap_or(crate::color::Color::WHITE);
+            let bg = tiny_skia::ColorU8::from_rgba(bg.r, bg.g, bg.b, 255);
+            let lut = channel_table(style);
+            let (top, rest) = out.data_mut().split_at_mut(4 * (w * box_h) as usize);
+            scale_over(src, scale as f32, bg, lut.as_ref(), top, w);
+            rest.fill(255);
+            if lut.is_none() {
+                // Filters that mix channels: the general pass on the rows the canvas covers.
+                let mut layer = Pixmap::new(w, box_h).expect("w and box_h are non-zero");
+                layer
+                    .data_mut()
+                    .copy_from_slice(&out.data()[..4 * (w * box_h) as usize]);
+                apply_filters(&mut layer, style);
+                out.data_mut()[..4 * (w * box_h) as usize].copy_from_slice(layer.data());
+            }
+        }
+        _ => {
+            if let Some(f) = render_frame_skia(x, w, h) {
+                *out = f;
+            }
+        }
+    }
+}
+
+/// The scale and the box height when [`render_frame_into`] takes its fast path: a canvas with
+/// pixels, an opaque background, a scale other than 1, and a box whose every pixel centre is
+/// well inside the scaled canvas (so tiny-skia's rect fill covers each one fully).
+pub fn fast_path(x: &Context, w: u32, h: u32) -> Option<(f64, u32)> {
+    let (cw, ch) = (x.canvas_width(), x.canvas_height());
+    x.pixmap()?;
+    if cw == 0 || ch == 0 || w == 0 || h == 0 {
+        return None;
+    }
+    let scale = w as f64 / cw as f64;
+    let box_h = ((ch as f64 * scale).round() as u32).min(h);
+    let opaque = x.style().background.is_none_or(|c| c.a == 255);
+    let fits = cw as f64 * scale > w as f64 - 0.49 && ch as f64 * scale > box_h as f64 - 0.49;
+    (scale != 1.0 && box_h > 0 && opaque && fits).then_some((scale, box_h))
+}
+
+/// [`render_frame`] through tiny-skia's own pipeline (the general path, and the reference the
+/// fast path is tested against).
+pub fn render_frame_skia(x: &Context, w: u32, h: u32) -> Option<Pixmap> {
     let mut out = Pixmap::new(w, h)?;
     out.fill(tiny_skia::Color::WHITE);
     let (cw, ch) = (x.canvas_width(), x.canvas_height());
@@ -60,6 +123,31 @@ pub fn render_frame(x: &Context, w: u32, h: u32) -> Option<Pixmap> {
     Some(out)
 }
 
+/// The filters as one table per channel, when every filter acts on each channel alone and in
+/// the same way (invert, brightness, contrast) and so commutes with nothing mixing them: the
+/// value [`apply_filters`] gives an opaque pixel's channel. `None` for filters that mix
+/// channels (grayscale, sepia, saturate, hue-rotate); identity for no filter.
+pub fn channel_table(style: &CanvasStyle) -> Option<[u8; 256]> {
+    use crate::canvas::style::Filter;
+    let separable = style.filters.iter().all(|f| {
+        matches!(
+            f,
+            Filter::Invert(_) | Filter::Brightness(_) | Filter::Contrast(_)
+        )
+    });
+    if !separable {
+        return None;
+    }
+    Some(std::array::from_fn(|v| {
+        let c = v as f32 / 255.0;
+        quantize(style.filter_rgb([c, c, c])[0])
+    }))
+}
+
+fn quantize(v: f32) -> u8 {
+    (v * 255.0).round().clamp(0.0, 255.0) as u8
+}
+
 /// The site's 1920x1080 view of the canvas: what `capture` writes and `S` saves.
 pub fn render_site_frame(x: &Context) -> Pixmap {
     render_frame(x, 1920, 1080).expect("1920x1080 is non-zero")
@@ -68,6 +156,23 @@ pub fn render_site_frame(x: &Context) -> Pixmap {
 /// Applies the element's CSS filters to a layer, in place, on straight colours.
 pub fn apply_filters(p: &mut Pixmap, style: &CanvasStyle) {
     if style.filters.is_empty() {
+        return;
+    }
+    if let Some(lut) = channel_table(style) {
+        for px in p.pixels_mut() {
+            if px.alpha() == 255 {
+                let c = |v: u8| lut[v as usize];
+                *px = tiny_skia::PremultipliedColorU8::from_rgba(
+                    c(px.red()),
+                    c(px.green()),
+                    c(px.blue()),
+                    255,
+                )
+                .unwrap_or(*px);
+            } else {
+                *px = filter_pixel(style, *px);
+            }
+        }
         return;
     }
     // Most frames have few distinct colours per run of pixels: cache the last one.
@@ -82,14 +187,21 @@ pub fn apply_filters(p: &mut Pixmap, style: &CanvasStyle) {
                 continue;
             }
         }
-        let c = px.demultiply();
-        let rgb = style.filter_rgb([c.red(), c.green(), c.blue()].map(|v| v as f32 / 255.0));
-        let q = |v: f32| (v * 255.0).round().clamp(0.0, 255.0) as u8;
-        let out =
-            tiny_skia::ColorU8::from_rgba(q(rgb[0]), q(rgb[1]), q(rgb[2]), c.alpha()).premultiply();
+        let out = filter_pixel(style, *px);
         last = Some((*px, out));
         *px = out;
     }
+}
+
+/// One pixel through the filters, on its straight colour.
+fn filter_pixel(
+    style: &CanvasStyle,
+    px: tiny_skia::PremultipliedColorU8,
+) -> tiny_skia::PremultipliedColorU8 {
+    let c = px.demultiply();
+    let rgb = style.filter_rgb([c.red(), c.green(), c.blue()].map(|v| v as f32 / 255.0));
+    let q = quantize;
+    tiny_skia::ColorU8::from_rgba(q(rgb[0]), q(rgb[1]), q(rgb[2]), c.alpha()).premultiply()
 }
 
 /// Where a frame of the site's 16:9 aspect sits, letterboxed, inside a `w` x `h` window:
@@ -187,6 +299,117 @@ mod tests {
         assert_eq!(rgb(&f, 100, 100), [255, 255, 0]);
         // The bitmap itself is never changed by style.
         assert!(x.pixmap().unwrap().pixels().iter().all(|p| p.alpha() == 0));
+    }
+
+    /// A canvas of random premultiplied pixels (some opaque, some clear, some in between).
+    fn noise(w: u32, h: u32, seed: u64) -> Context {
+        let mut x = Context::new();
+        x.resize(w, h);
+        let mut s = seed;
+        for p in x.pixels_mut() {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = (s >> 24) as u32;
+            let a = match v % 4 {
+                0 => 0,
+                1 => 255,
+                _ => (v >> 8) as u8,
+            };
+            let c = |k: u32| ((v >> k) as u8).min(a);
+            *p = tiny_skia::PremultipliedColorU8::from_rgba(c(3), c(11), c(19), a).unwrap();
+        }
+        x
+    }
+
+    #[test]
+    fn fast_path_is_tiny_skia_bit_for_bit() {
+        let sizes = [(128, 1080), (200, 50), (300, 169), (3840, 100), (7, 3)];
+        let styles = [
+            "filter:invert(1",
+            "",
+            "filter:invert(0.3)",
+            "filter:brightness(1.4) contrast(0.7)",
+            "filter:grayscale(1)",
+            "background:#123456;filter:invert(1)",
+            "background:transparent",
+        ];
+        let mut fast = 0;
+        for (k, &(w, h)) in sizes.iter().enumerate() {
+            for (j, css) in styles.iter().enumerate() {
+                let mut x = noise(w, h, (k * 10 + j) as u64);
+                x.set_style(css);
+                let a = render_frame(&x, 1920, 1080).unwrap();
+                let b = render_frame_skia(&x, 1920, 1080).unwrap();
+                let bad = a.pixels().iter().zip(b.pixels()).position(|(p, q)| p != q);
+                assert!(
+                    bad.is_none(),
+                    "{w}x{h} {css:?}: first difference at {bad:?}"
+                );
+                fast += fast_path(&x, 1920, 1080).is_some() as u32;
+            }
+        }
+        assert_eq!(fast, 5 * 6); // all but the transparent background
+                                 // Black ink only, as the photon dweet draws: the grey-background shortcut.
+        for css in [
+            "filter:invert(1",
+            "background:#808080",
+            "background:#102030",
+        ] {
+            let mut x = noise(128, 1080, 7);
+            for p in x.pixels_mut() {
+                *p = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, p.alpha() / 3).unwrap();
+            }
+            x.set_style(css);
+            assert!(fast_path(&x, 1920, 1080).is_some());
+            let a = render_frame(&x, 1920, 1080).unwrap();
+            let b = render_frame_skia(&x, 1920, 1080).unwrap();
+            assert!(a.data() == b.data(), "black ink, {css:?}");
+        }
+        // A smaller frame, as a window shows it.
+        let x = noise(128, 1080, 99);
+        assert_eq!(
+            render_frame(&x, 640, 360).unwrap().data(),
+            render_frame_skia(&x, 640, 360).unwrap().data()
+        );
+    }
+
+    #[test]
+    fn round_even_is_ties_to_even() {
+        for k in 0..=2550 * 4 {
+            let v = k as f32 / 40.0;
+            assert_eq!(scale::round_even(v), v.round_ties_even(), "{v}");
+        }
+        let r = scale::round_even;
+        assert_eq!((r(0.5), r(1.5), r(2.5)), (0.0, 2.0, 2.0));
+    }
+
+    #[test]
+    fn filter_table_is_the_filter() {
+        let mut x = Context::new();
+        for css in [
+            "filter:invert(1",
+            "filter:invert(0.4) brightness(2)",
+            "filter:contrast(3)",
+        ] {
+            x.set_style(css);
+            let lut = channel_table(x.style()).unwrap();
+            for v in 0..=255u8 {
+                let p = tiny_skia::PremultipliedColorU8::from_rgba(v, 255 - v, v / 2, 255).unwrap();
+                let q = filter_pixel(x.style(), p);
+                assert_eq!(
+                    [q.red(), q.green(), q.blue(), q.alpha()],
+                    [
+                        lut[v as usize],
+                        lut[255 - v as usize],
+                        lut[v as usize / 2],
+                        255
+                    ]
+                );
+            }
+        }
+        x.set_style("filter:sepia(1)");
+        assert!(channel_table(x.style()).is_none());
     }
 
     #[test]

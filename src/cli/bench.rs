@@ -83,10 +83,22 @@ pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()>
         si(r.photons_per_second),
         r.steps_per_photon
     )?;
+    if let Some(c) = r.steps_per_cpu_second {
+        writeln!(
+            out,
+            "march steps per CPU second {}  (load average {:.2})",
+            si(c),
+            r.load_average.unwrap_or(f64::NAN)
+        )?;
+    }
     writeln!(
         out,
-        "display {:.2} ms/frame (pixel pass {:.2} ms + 1920x1080 display pass)",
-        r.display_ms, r.pixels_ms
+        "display {:.2} ms/frame (pixel pass {:.2} ms + 1920x1080 display pass){}",
+        r.display_ms,
+        r.pixels_ms,
+        r.display_cpu_ms
+            .map(|c| format!(", {c:.2} CPU ms"))
+            .unwrap_or_default()
     )
 }
 

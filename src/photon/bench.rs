@@ -6,9 +6,9 @@
 //! - **photons per second**: photons traced (emitted to absorbed) over the same time;
 //! - **display ms**: one frame's pixels without its photons, that is the dweet's own pixel pass
 //!   ([`PhotonDweet::draw_pixels`]: count → tone → ink for every pixel of its canvas) plus the
-//!   display pass ([`crate::display::render_frame`] at 1920x1080: the scale to the frame's width,
-//!   the background and the `invert` filter). In live mode this is the part of a frame not
-//!   spent on photons.
+//!   display pass ([`crate::display::render_frame_into`] into a kept 1920x1080 frame: the scale
+//!   to the frame's width, the background and the `invert` filter). In live mode this is the
+//!   part of a frame not spent on photons.
 //!
 //! Tracing repeats share one dweet, so the map grows as it would in a run; the first batch is
 //! a warm-up and is not timed. The map is the model's at the default settings.
@@ -56,6 +56,9 @@ pub struct Sample {
     pub steps: u64,
     /// Photons traced.
     pub photons: u64,
+    /// CPU time of all the process's threads over the same stretch, where the system reports it
+    /// (Linux: `/proc/self/task/*/schedstat`).
+    pub cpu_seconds: Option<f64>,
 }
 
 /// The figures `dweet bench photon` prints.
@@ -73,12 +76,20 @@ pub struct BenchResult {
     pub steps_per_second: f64,
     /// Median photons per second.
     pub photons_per_second: f64,
+    /// Median march steps per second of CPU time (all threads): what the figure would be on an
+    /// idle machine with one core per thread; `null` where CPU time is not available.
+    pub steps_per_cpu_second: Option<f64>,
+    /// The load average over the last minute when the run ended (Linux), for the record.
+    pub load_average: Option<f64>,
     /// Mean march steps per photon, over all samples.
     pub steps_per_photon: f64,
     /// Median ms of the dweet's own pixel pass.
     pub pixels_ms: f64,
     /// Median ms of the pixel pass plus the display pass at 1920x1080.
     pub display_ms: f64,
+    /// Median CPU ms (all threads) of the same: on an idle machine the wall time is about this
+    /// over the threads the display pass runs on; `null` where CPU time is not available.
+    pub display_cpu_ms: Option<f64>,
     /// Every tracing sample.
     pub samples: Vec<Sample>,
     /// The CPU features this build was compiled for (from `-C target-cpu`), among those that
@@ -122,6 +133,24 @@ pub fn target_features() -> Vec<&'static str> {
     f
 }
 
+/// CPU time so far of every thread of this process, in seconds, from
+/// `/proc/self/task/*/schedstat` (Linux); `None` where that is not available.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for t in std::fs::read_dir("/proc/self/task").ok()? {
+        let p = t.ok()?.path().join("schedstat");
+        let s = std::fs::read_to_string(p).ok()?;
+        ns += s.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
+/// The one-minute load average (Linux `/proc/loadavg`).
+pub fn load_average() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/loadavg").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
 /// Runs the measurements.
 pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
     if !(cfg.seconds.is_finite() && cfg.seconds > 0.0 && cfg.seconds <= 3600.0) {
@@ -149,6 +178,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
     let mut samples = Vec::new();
     for _ in 0..cfg.repeats {
         let (s0, p0) = (d.steps(), d.emitted());
+        let cpu0 = process_cpu_seconds();
         let start = Instant::now();
         loop {
             d.trace(chunk);
@@ -160,6 +190,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
             seconds: start.elapsed().as_secs_f64(),
             steps: d.steps() - s0,
             photons: d.emitted() - p0,
+            cpu_seconds: process_cpu_seconds().zip(cpu0).map(|(b, a)| b - a),
         });
     }
     let rate = |f: fn(&Sample) -> u64| {
@@ -176,15 +207,20 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
 
     // The display: at least 5 and up to about a second of repeats.
     let mut x = Context::new();
-    let (mut pix, mut total) = (Vec::new(), Vec::new());
+    let mut frame = tiny_skia::Pixmap::new(1920, 1080).expect("non-zero");
+    let (mut pix, mut total, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
     let started = Instant::now();
     while pix.len() < 5 || (pix.len() < 200 && started.elapsed() < Duration::from_secs(1)) {
+        let c0 = process_cpu_seconds();
         let t0 = Instant::now();
         d.draw_pixels(&mut x);
         let t1 = Instant::now();
-        let frame = crate::display::render_frame(&x, 1920, 1080);
+        crate::display::render_frame_into(&x, &mut frame);
         let t2 = Instant::now();
-        std::hint::black_box(frame);
+        std::hint::black_box(frame.data()[0]);
+        if let (Some(a), Some(b)) = (c0, process_cpu_seconds()) {
+            cpu.push((b - a) * 1e3);
+        }
         pix.push((t1 - t0).as_secs_f64() * 1e3);
         total.push((t2 - t0).as_secs_f64() * 1e3);
     }
@@ -195,9 +231,16 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         repeats: cfg.repeats,
         steps_per_second: rate(|s| s.steps),
         photons_per_second: rate(|s| s.photons),
+        steps_per_cpu_second: samples
+            .iter()
+            .map(|s| s.cpu_seconds.map(|c| s.steps as f64 / c))
+            .collect::<Option<Vec<f64>>>()
+            .map(|v| median(&v)),
+        load_average: load_average(),
         steps_per_photon: steps as f64 / photons.max(1) as f64,
         pixels_ms: median(&pix),
         display_ms: median(&total),
+        display_cpu_ms: (cpu.len() == total.len()).then(|| median(&cpu)),
         samples,
         target_features: target_features(),
     })

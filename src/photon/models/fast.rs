@@ -46,17 +46,27 @@ impl FastModel {
         FastModel(PhotonRng::new(seed, index))
     }
 
+    /// The ideal model's unit vector ([`PhotonRng::sphere`]) from the same two numbers, with
+    /// [`sin_cos_turns`] for the azimuth instead of libm's `sin` and `cos` of 2πu.
+    #[inline]
+    pub fn sphere(&mut self) -> Vec3 {
+        let z = self.0.signed();
+        let (s, c) = sin_cos_turns(self.0.unit());
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        [r * c, r * s, z]
+    }
+
     /// The next step: the ideal model's unit vector, rounded to f32.
     #[inline]
     pub fn step32(&mut self) -> [f32; 3] {
-        self.0.sphere().map(|v| v as f32)
+        self.sphere().map(|v| v as f32)
     }
 
     /// Where photon starts and its first step, from the light `light`: the ideal model's
     /// `light + u·d` and `d`, each rounded to f32.
     #[inline]
     pub fn emit32(&mut self, light: Vec3) -> ([f32; 3], [f32; 3]) {
-        let d = self.0.sphere();
+        let d = self.sphere();
         let u = self.0.unit();
         let start = [0, 1, 2].map(|a| (light[a] + d[a] * u) as f32);
         (start, d.map(|v| v as f32))
@@ -73,10 +83,42 @@ impl Stepper for FastModel {
 
 impl Model for FastModel {
     fn emit(&mut self) -> (Vec3, Vec3) {
-        let d = self.0.sphere();
+        let d = self.sphere();
         let u = self.0.unit();
         (d.map(|v| v * u), d.map(|v| v as f32 as f64))
     }
+}
+
+/// `(sin 2πu, cos 2πu)` for u in [0, 1], without libm: the quarter turn nearest `4u` is taken
+/// out exactly (4u is exact), and the rest, within ±π/4, goes through Taylor polynomials to
+/// degree 15 and 16, whose truncation error is under 1e-16. Within 1e-15 of libm's `sin`
+/// and `cos` of `2π·u` (whose argument is itself rounded, by up to 4e-16), and a few times
+/// faster, with no branch on the quadrant.
+#[inline]
+pub fn sin_cos_turns(u: f64) -> (f64, f64) {
+    let q4 = 4.0 * u;
+    let q = (q4 + 0.5) as i64; // round half up; an integer conversion, not a libm call
+    let x = (q4 - q as f64) * std::f64::consts::FRAC_PI_2;
+    let x2 = x * x;
+    let s = x
+        * (1.0
+            + x2 * (-1.0 / 6.0
+                + x2 * (1.0 / 120.0
+                    + x2 * (-1.0 / 5040.0
+                        + x2 * (1.0 / 362880.0
+                            + x2 * (-1.0 / 39916800.0
+                                + x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))));
+    let c = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0
+                    + x2 * (1.0 / 40320.0
+                        + x2 * (-1.0 / 3628800.0
+                            + x2 * (1.0 / 479001600.0
+                                + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0))))))));
+    let (a, b) = if q & 1 == 1 { (c, s) } else { (s, c) };
+    let sign = |bit: i64| if bit & 2 == 0 { 1.0 } else { -1.0 };
+    (a * sign(q), b * sign(q + 1))
 }
 
 /// The room's air and the block as f32 bounds.
@@ -113,7 +155,6 @@ pub struct Tally {
 struct Lanes {
     p: [[f32; LANES]; 3],
     s: [[f32; LANES]; 3],
-    r: [u32; LANES],
     born: [u64; LANES],
     live: [bool; LANES],
     rng: [FastModel; LANES],
@@ -142,6 +183,13 @@ fn solid_mask(b: &Boxes, p: &[[f32; LANES]; 3]) -> u32 {
         m |= ((!room | block) as u32) << l;
     }
     m
+}
+
+/// One point's solid test, in f32: the lanes' test for one lane.
+#[inline(always)]
+fn solid1(b: &Boxes, p: [f32; 3]) -> bool {
+    let inside = |lo: [f32; 3], hi: [f32; 3]| (0..3).all(|a| p[a] > lo[a] && p[a] < hi[a]);
+    !inside(b.room_lo, b.room_hi) || inside(b.block_lo, b.block_hi)
 }
 
 /// Steps every lane until one lands inside a surface or `max` steps are taken; returns the
@@ -237,14 +285,12 @@ pub fn trace_range(
     let mut ln = Lanes {
         p: [[0.0; LANES]; 3],
         s: [[0.0; LANES]; 3],
-        r: [0; LANES],
         born: [0; LANES],
         live: [false; LANES],
         rng: std::array::from_fn(|_| FastModel::new(seed, 0)),
     };
     // Puts the next photon in lane l, or parks the lane (zero step at the light: in the air).
     let mut spawn = |ln: &mut Lanes, l: usize, it: u64| {
-        ln.r[l] = 0;
         ln.born[l] = it;
         if next < to {
             let mut m = FastModel::new(seed, next);
@@ -267,25 +313,9 @@ pub fn trace_range(
     for l in 0..LANES {
         spawn(&mut ln, l, 0);
     }
-    // Lanes whose last step landed inside: the next step decides rattle or escape.
-    let mut rattling = 0u32;
     while ln.live.iter().any(|&v| v) {
-        // One step when a lane is rattling (its next step decides), else up to the cap check.
-        let max = if rattling != 0 {
-            1
-        } else {
-            CAP_CHECK - it % CAP_CHECK
-        };
-        let (landed, n) = march(&mut ln.p, &ln.s, &b, max);
+        let (landed, n) = march(&mut ln.p, &ln.s, &b, CAP_CHECK - it % CAP_CHECK);
         it += n;
-        // Escaped: back in the air right after a landing.
-        let escaped = rattling & !landed;
-        for l in 0..LANES {
-            if escaped >> l & 1 != 0 {
-                ln.r[l] = 0;
-            }
-        }
-        rattling &= landed;
         let mut bits = landed;
         while bits != 0 {
             let l = bits.trailing_zeros() as usize;
@@ -293,27 +323,43 @@ pub fn trace_range(
             if !ln.live[l] {
                 continue;
             }
-            let pos = [ln.p[0][l], ln.p[1][l], ln.p[2][l]].map(f64::from);
-            hits.push(cell_of(pos));
-            ln.r[l] += 1;
-            if ln.r[l] > limits.rattles {
-                tally.steps += it - ln.born[l];
-                rattling &= !(1 << l);
-                spawn(&mut ln, l, it);
-            } else {
+            // The landing and the rattles after it, in scalar f32 here: the same adds and the
+            // same test as the lanes, so the same flight, without a trip through the lanes for
+            // each rattle step. It ends in the air (escaped: back to the lanes) or absorbed.
+            let mut p = [ln.p[0][l], ln.p[1][l], ln.p[2][l]];
+            let (mut r, mut extra) = (1u32, 0u64);
+            let absorbed = loop {
+                hits.push(cell_of(p.map(f64::from)));
+                if r > limits.rattles {
+                    break true;
+                }
                 let s = ln.rng[l].step32();
                 for a in 0..3 {
+                    p[a] += s[a];
                     ln.s[a][l] = s[a];
                 }
-                rattling |= 1 << l;
+                extra += 1;
+                if !solid1(&b, p) {
+                    break false;
+                }
+                r += 1;
+            };
+            // Steps are counted as `it - born`: the scalar steps move `born` back.
+            ln.born[l] = ln.born[l].wrapping_sub(extra);
+            if absorbed {
+                tally.steps += it.wrapping_sub(ln.born[l]);
+                spawn(&mut ln, l, it);
+            } else {
+                for a in 0..3 {
+                    ln.p[a][l] = p[a];
+                }
             }
         }
         if it % CAP_CHECK == 0 {
             for l in 0..LANES {
-                if ln.live[l] && it - ln.born[l] >= limits.max_steps {
-                    tally.steps += it - ln.born[l];
+                if ln.live[l] && it.wrapping_sub(ln.born[l]) >= limits.max_steps {
+                    tally.steps += it.wrapping_sub(ln.born[l]);
                     tally.capped += 1;
-                    rattling &= !(1 << l);
                     spawn(&mut ln, l, it);
                 }
             }
@@ -329,20 +375,38 @@ mod tests {
     use crate::photon::models::ideal::IdealModel;
 
     #[test]
+    fn sin_cos_turns_is_libm_within_1e_15() {
+        let mut r = PhotonRng::new(0, 9);
+        for k in 0..200_000 {
+            let u = if k < 5 { k as f64 / 4.0 } else { r.unit() };
+            let (s, c) = sin_cos_turns(u);
+            let phi = std::f64::consts::TAU * u;
+            assert!((s - phi.sin()).abs() < 1e-15, "{u}: {s} {}", phi.sin());
+            assert!((c - phi.cos()).abs() < 1e-15, "{u}: {c} {}", phi.cos());
+        }
+    }
+
+    #[test]
     fn same_random_numbers_as_ideal() {
+        // The same numbers, so to f32 the same steps but for a rare rounding tie.
         let light = Scene::dweet().light;
-        for i in [0, 1, 77] {
+        let (mut same, mut n) = (0, 0);
+        for i in 0..20_000 {
             let (mut f, mut id) = (FastModel::new(5, i), IdealModel::new(5, i));
             let (start, step) = f.emit32(light);
             let (off, d) = id.emit();
-            for a in 0..3 {
-                assert_eq!(start[a], (light[a] + off[a]) as f32);
-                assert_eq!(step[a], d[a] as f32);
-            }
             let s = f.step32();
             let t = id.redirect([0.0; 3], d);
-            assert_eq!(s, t.map(|v| v as f32));
+            for a in 0..3 {
+                assert!((start[a] as f64 - (light[a] + off[a])).abs() < 1e-5);
+                assert!((step[a] as f64 - d[a]).abs() < 1e-7);
+                same += (start[a] == (light[a] + off[a]) as f32) as u32;
+                same += (step[a] == d[a] as f32) as u32;
+                same += (s[a] == t[a] as f32) as u32;
+                n += 3;
+            }
         }
+        assert!(same as f64 > 0.9999 * n as f64, "{same} of {n}");
     }
 
     /// The lanes against the f64 kernel on the f32-rounded start: over a short flight the
