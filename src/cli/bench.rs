@@ -28,6 +28,9 @@ pub struct BenchArgs {
     /// Repeats of each measurement; the figures are medians.
     #[arg(long, value_name = "N", default_value_t = 5)]
     pub repeats: u32,
+    /// Headless frames (u(t) calls from frame 0) timed for frame_ms.
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    pub frames: u32,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -48,6 +51,7 @@ impl BenchArgs {
             threads: self.threads,
             scale: self.scale,
             repeats: self.repeats,
+            frames: self.frames,
         })
     }
 }
@@ -91,6 +95,11 @@ pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()>
             r.load_average.unwrap_or(f64::NAN)
         )?;
     }
+    writeln!(
+        out,
+        "headless frame {:.2} ms (median of frames 0..{}, default photons)",
+        r.frame_ms, r.frames
+    )?;
     writeln!(
         out,
         "display {:.2} ms/frame (pixel pass {:.2} ms + 1920x1080 display pass){}",

@@ -33,6 +33,8 @@ pub struct BenchConfig {
     pub scale: u32,
     /// Repeats of each measurement; the figures are their medians.
     pub repeats: u32,
+    /// Headless frames timed for [`BenchResult::frame_ms`] (from frame 0, as a capture runs).
+    pub frames: u32,
 }
 
 impl Default for BenchConfig {
@@ -43,6 +45,7 @@ impl Default for BenchConfig {
             threads: 0,
             scale: 1,
             repeats: 5,
+            frames: 30,
         }
     }
 }
@@ -83,6 +86,12 @@ pub struct BenchResult {
     pub load_average: Option<f64>,
     /// Mean march steps per photon, over all samples.
     pub steps_per_photon: f64,
+    /// Median ms of one headless `u(t)` call (default photons per call), over frames
+    /// `0..frames` of a fresh dweet: for the `dweet` model, the JavaScript's own frame, the
+    /// figure to compare with the JavaScript in Node (`benches/photon_js.mjs`).
+    pub frame_ms: f64,
+    /// Frames behind [`frame_ms`](Self::frame_ms).
+    pub frames: u32,
     /// Median ms of the dweet's own pixel pass.
     pub pixels_ms: f64,
     /// Median ms of the pixel pass plus the display pass at 1920x1080.
@@ -162,6 +171,9 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
     if !(1..=1000).contains(&cfg.repeats) {
         bail!("--repeats must be 1 to 1000, not {}", cfg.repeats);
     }
+    if cfg.frames > 100_000 {
+        bail!("--frames must be at most 100000, not {}", cfg.frames);
+    }
     let mut d = PhotonDweet::new(Config {
         model: cfg.model,
         scale: cfg.scale,
@@ -205,6 +217,22 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         .iter()
         .fold((0u64, 0u64), |(a, b), s| (a + s.steps, b + s.photons));
 
+    // Headless frames of a fresh dweet, as `dweet capture` runs them.
+    let mut fresh = PhotonDweet::new(Config {
+        model: cfg.model,
+        scale: cfg.scale,
+        threads: cfg.threads,
+        ..Config::default()
+    })?;
+    let mut cx = Context::new();
+    let mut frame_times = Vec::new();
+    for n in 0..cfg.frames as u64 {
+        cx.set_frame(n + 1);
+        let t0 = Instant::now();
+        crate::dweet::Dweet::frame(&mut fresh, crate::clock::t_of(n), &mut cx);
+        frame_times.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+
     // The display: at least 5 and up to about a second of repeats.
     let mut x = Context::new();
     let mut frame = tiny_skia::Pixmap::new(1920, 1080).expect("non-zero");
@@ -238,6 +266,8 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
             .map(|v| median(&v)),
         load_average: load_average(),
         steps_per_photon: steps as f64 / photons.max(1) as f64,
+        frame_ms: median(&frame_times),
+        frames: cfg.frames,
         pixels_ms: median(&pix),
         display_ms: median(&total),
         display_cpu_ms: (cpu.len() == total.len()).then(|| median(&cpu)),
@@ -259,7 +289,7 @@ mod tests {
 
     #[test]
     fn bad_configs_are_errors() {
-        for (s, r) in [(0.0, 5), (f64::NAN, 5), (1.0, 0)] {
+        for (s, r) in [(0.0, 5), (f64::NAN, 5), (1.0, 0), (1e9, 5)] {
             let c = BenchConfig {
                 seconds: s,
                 repeats: r,

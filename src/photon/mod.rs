@@ -43,7 +43,7 @@ use map::CellMap;
 use march::{cell_of, fly, Event, Limits};
 use models::{cube::CubeModel, dweet::DweetModel, ideal::IdealModel, Model, ModelKind};
 use rayon::prelude::*;
-use scene::{solid_js, Scene, Vec3};
+use scene::{solid_js, solid_js_fast, Scene, Vec3};
 use std::time::{Duration, Instant};
 use tone::Tone;
 
@@ -260,7 +260,7 @@ impl PhotonDweet {
     /// The dweet model: in order, each photon starting with the step the last one ended with.
     fn trace_dweet(&mut self, n: u64) {
         if self.scene.scale == 1 {
-            self.trace_dweet_with(n, solid_js)
+            self.trace_dweet_with(n, solid_js_fast)
         } else {
             let s = self.scene;
             self.trace_dweet_with(n, move |p| s.solid(p))
@@ -354,7 +354,7 @@ impl PhotonDweet {
         let px = x.pixels_mut();
         self.heights.resize(self.table.cells.len(), f64::NAN);
         for i in (0..self.table.cells.len() as u32).rev() {
-            self.trace_dweet_with(1, solid_js);
+            self.trace_dweet_with(1, solid_js_fast);
             let count = self.table.cells[i as usize].map_or(0, |c| self.map.get(c));
             let v = tone::js_height(count, t);
             self.heights[i as usize] = v;

@@ -154,6 +154,28 @@ pub fn solid_js(p: Vec3) -> bool {
     room != 0 || ((i(x - 40.0) | i(z - 56.0)) >> 5 | (i(y - 40.0) >> 5)) == 0
 }
 
+/// [`solid_js`] by float comparisons: the same answer for every point, faster.
+///
+/// For |v| < 2^31, ToInt32 is truncation, and `trunc(v) >> k == 0` exactly when
+/// `-1 < v < 2^k`; `(a | b) >> k` is `(a >> k) | (b >> k)`. So the room's air is
+/// `-1 < X-1 < 128`, `-1 < Y-1 < 64`, `-1 < Z-1 < 128` and the block is `-1 < X-40 < 32`,
+/// `-1 < Y-40 < 32`, `-1 < Z-56 < 32`, each difference computed in f64 as the JavaScript does.
+/// A point that is not in the air by that test and has a coordinate that is NaN or 2^31 or
+/// more away (where ToInt32 wraps) goes to [`solid_js`] itself.
+#[inline(always)]
+pub fn solid_js_fast(p: Vec3) -> bool {
+    let [x, y, z] = p;
+    let within = |v: f64, k: f64| (v > -1.0) & (v < k);
+    let room = within(x - 1.0, 128.0) & within(y - 1.0, 64.0) & within(z - 1.0, 128.0);
+    if room {
+        within(x - 40.0, 32.0) & within(y - 40.0, 32.0) & within(z - 56.0, 32.0)
+    } else if p.iter().all(|v| v.abs() < 2147483000.0) {
+        true
+    } else {
+        solid_js(p)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -182,6 +204,59 @@ mod tests {
         assert!(solid_js([39.5, 39.5, 55.5]) && !solid_js([39.0, 39.5, 55.5]));
         assert!(solid_js([10.0, 65.0, 10.0]) && !solid_js([10.0, 64.99, 10.0]));
         assert!(!s.solid(s.light) && !s.solid(s.eye));
+    }
+
+    #[test]
+    fn fast_js_test_is_the_js_test() {
+        let mut s = 0x1234_5678_9abc_def0u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let specials = [
+            -1.0,
+            -0.5,
+            0.0,
+            1.0,
+            39.0,
+            40.0,
+            55.0,
+            56.0,
+            64.0,
+            65.0,
+            71.0,
+            72.0,
+            87.0,
+            88.0,
+            128.0,
+            129.0,
+            2147483647.0,
+            2147483648.0,
+            4294967297.5,
+            -2147483649.0,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        for _ in 0..2_000_000 {
+            let r = next();
+            let coord = |k: u32| -> f64 {
+                let bits = (r >> (k * 16)) & 0xFFFF;
+                match bits % 8 {
+                    0 => specials[(bits >> 3) as usize % specials.len()],
+                    1 => {
+                        let b = specials[(bits >> 3) as usize % 20];
+                        // The floats right next to a boundary.
+                        f64::from_bits(b.to_bits().wrapping_add((bits >> 8) % 3).wrapping_sub(1))
+                    }
+                    _ => (bits as f64 / 65536.0) * 150.0 - 10.0,
+                }
+            };
+            let p = [coord(0), coord(1), coord(2)];
+            assert_eq!(solid_js_fast(p), solid_js(p), "{p:?}");
+        }
     }
 
     #[test]

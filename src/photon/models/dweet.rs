@@ -23,7 +23,24 @@ pub const FIRST_STEP: Vec3 = [0.5, 0.5, 0.5];
 /// The feedback PRNG: `S(X*1e3+t)*1e4%1`.
 #[inline]
 pub fn prng(x: f64, t: f64) -> f64 {
-    (crate::jsmath::sin(x * 1e3 + t) * 1e4) % 1.0
+    frac(crate::jsmath::sin(x * 1e3 + t) * 1e4)
+}
+
+/// `v % 1`, as JavaScript (and fmod) computes it: the fraction with the sign of `v`, -0 for a
+/// negative whole number. Below 2^52 the fraction `v - trunc(v)` is exact, and trunc is an
+/// integer conversion here rather than fmod's bit loop.
+#[inline]
+pub fn frac(v: f64) -> f64 {
+    if v.abs() < 4503599627370496.0 {
+        let f = v - (v as i64 as f64);
+        if f == 0.0 {
+            0.0f64.copysign(v)
+        } else {
+            f
+        }
+    } else {
+        v % 1.0
+    }
 }
 
 /// The dweet model: the clock and the step carried from one photon to the next.
@@ -70,6 +87,36 @@ impl Model for DweetModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn frac_is_fmod() {
+        let mut r = crate::photon::models::PhotonRng::new(0, 1);
+        let mut vals = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            -3.0,
+            0.5,
+            -0.5,
+            1e4,
+            -9999.999,
+            4503599627370495.5,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::MIN_POSITIVE,
+            -5e-324,
+        ];
+        vals.extend((0..100_000).map(|_| r.signed() * 1e4));
+        for v in vals {
+            let (a, b) = (frac(v), v % 1.0);
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "{v}: {a} {b}"
+            );
+        }
+    }
 
     #[test]
     fn cycles_y_and_z_into_x_and_y() {
