@@ -18,12 +18,19 @@ fn ideal_scalar(s: &Scene, hits: &mut Vec<[i32; 3]>) -> u64 {
         let mut m = IdealModel::new(0, i);
         let (off, step) = m.emit();
         let start = [0, 1, 2].map(|a| s.light[a] + off[a]);
-        let f = fly(|p| s.solid(p), &mut m, start, step, Limits::default(), |e| {
-            if let Event::Hit(p) = e {
-                hits.push(cell_of(p));
-            }
-            true
-        });
+        let f = fly(
+            |p| s.solid(p),
+            &mut m,
+            start,
+            step,
+            Limits::default(),
+            |e| {
+                if let Event::Hit(p) = e {
+                    hits.push(cell_of(p));
+                }
+                true
+            },
+        );
         steps += f.steps;
     }
     steps
@@ -39,7 +46,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("fast_lanes_2048_photons", |b| {
         b.iter(|| {
             hits.clear();
-            black_box(fast::trace_range(&s, 0, 0, PHOTONS, Limits::default(), &mut hits))
+            black_box(fast::trace_range(
+                &s,
+                0,
+                0,
+                PHOTONS,
+                Limits::default(),
+                &mut hits,
+            ))
         })
     });
 
@@ -62,7 +76,9 @@ fn bench(c: &mut Criterion) {
     let before = d.steps();
     d.trace(8320);
     g.throughput(Throughput::Elements(d.steps() - before));
-    g.bench_function("dweet_8320_photons", |b| b.iter(|| d.trace(black_box(8320))));
+    g.bench_function("dweet_8320_photons", |b| {
+        b.iter(|| d.trace(black_box(8320)))
+    });
     g.finish();
 }
 

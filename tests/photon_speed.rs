@@ -20,7 +20,15 @@ fn bench_json(args: &[&str]) -> serde_json::Value {
 fn bench_json_has_its_fields() {
     for model in ["fast", "dweet"] {
         let j = bench_json(&[
-            "--model", model, "--threads", "2", "--seconds", "0.3", "--repeats", "3", "--frames",
+            "--model",
+            model,
+            "--threads",
+            "2",
+            "--seconds",
+            "0.3",
+            "--repeats",
+            "3",
+            "--frames",
             "2",
         ]);
         assert_eq!(j["model"], model);
@@ -48,7 +56,10 @@ fn bench_json_has_its_fields() {
         // Steps per photon is what the samples add up to, and it is a flight through the room
         // (a straight flight across it is over 60 steps).
         let (steps, photons) = samples.iter().fold((0.0, 0.0), |(a, b), s| {
-            (a + s["steps"].as_f64().unwrap(), b + s["photons"].as_f64().unwrap())
+            (
+                a + s["steps"].as_f64().unwrap(),
+                b + s["photons"].as_f64().unwrap(),
+            )
         });
         assert!((num("steps_per_photon") - steps / photons).abs() < 1e-9);
         assert!((60.0..200.0).contains(&num("steps_per_photon")), "{j}");

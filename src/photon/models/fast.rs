@@ -99,23 +99,38 @@ pub fn sin_cos_turns(u: f64) -> (f64, f64) {
     let q4 = 4.0 * u;
     let q = (q4 + 0.5) as i64; // round half up; an integer conversion, not a libm call
     let x = (q4 - q as f64) * std::f64::consts::FRAC_PI_2;
+    // Estrin's scheme: the same Taylor terms, summed in a tree rather than one after another,
+    // so the sum takes a few multiplies of latency rather than nine.
     let x2 = x * x;
-    let s = x
-        * (1.0
-            + x2 * (-1.0 / 6.0
-                + x2 * (1.0 / 120.0
-                    + x2 * (-1.0 / 5040.0
-                        + x2 * (1.0 / 362880.0
-                            + x2 * (-1.0 / 39916800.0
-                                + x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))));
-    let c = 1.0
-        + x2 * (-0.5
-            + x2 * (1.0 / 24.0
-                + x2 * (-1.0 / 720.0
-                    + x2 * (1.0 / 40320.0
-                        + x2 * (-1.0 / 3628800.0
-                            + x2 * (1.0 / 479001600.0
-                                + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0))))))));
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    const S: [f64; 8] = [
+        1.0,
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362880.0,
+        -1.0 / 39916800.0,
+        1.0 / 6227020800.0,
+        -1.0 / 1307674368000.0,
+    ];
+    const C: [f64; 9] = [
+        1.0,
+        -0.5,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40320.0,
+        -1.0 / 3628800.0,
+        1.0 / 479001600.0,
+        -1.0 / 87178291200.0,
+        1.0 / 20922789888000.0,
+    ];
+    let pair = |k: &[f64]| k[0] + k[1] * x2;
+    let s =
+        x * ((pair(&S[0..2]) + pair(&S[2..4]) * x4) + (pair(&S[4..6]) + pair(&S[6..8]) * x4) * x8);
+    let c = (pair(&C[0..2]) + pair(&C[2..4]) * x4)
+        + (pair(&C[4..6]) + pair(&C[6..8]) * x4) * x8
+        + C[8] * (x8 * x8);
     let (a, b) = if q & 1 == 1 { (c, s) } else { (s, c) };
     let sign = |bit: i64| if bit & 2 == 0 { 1.0 } else { -1.0 };
     (a * sign(q), b * sign(q + 1))
