@@ -138,6 +138,7 @@ pub(super) fn scale_over(
 /// One output pixel: taps `c` with weights `w` (in tiny-skia's order), source-over the
 /// background `d`, to bytes.
 #[inline(always)]
+#[allow(clippy::assign_op_pattern)] // `v = w·c + v`: tiny-skia's `mad`, spelled as it is
 fn blend_px(c: [[f32; 4]; 4], w: [f32; 4], d: [f32; 4]) -> [u8; 4] {
     let mut acc = [0.0f32; 4];
     for k in 0..4 {

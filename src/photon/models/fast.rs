@@ -26,6 +26,9 @@
 //! cap ([`Limits::max_steps`]) is still checked for every lane, every [`CAP_CHECK`] iterations
 //! and at every landing, so a capped flight may run up to that many steps past it.
 
+// Lane code indexes several arrays by the same lane or axis: index loops read clearer there.
+#![allow(clippy::needless_range_loop)]
+
 use super::{Model, PhotonRng, Stepper};
 use crate::photon::march::{cell_of, Cell, Limits};
 use crate::photon::scene::{Scene, Vec3};
