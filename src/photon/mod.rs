@@ -65,7 +65,7 @@ pub struct Config {
     pub scale: u32,
     /// `--exposure` and `--gamma`. Default: 1 and 2.
     pub tone: Tone,
-    /// `--threads` for the cube and ideal models; 0 = all cores. Default: 0.
+    /// `--threads` for the cube, ideal and fast models; 0 = all cores. Default: 0.
     pub threads: usize,
     /// `rattles` (setting only): consecutive landings before absorption. Default: 1.
     pub rattles: u32,
