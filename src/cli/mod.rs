@@ -5,6 +5,7 @@
 //! Errors print as `dweet: what went wrong: why` and exit 2; a broken pipe exits 0.
 
 pub mod args;
+pub mod bench;
 pub mod brdf;
 pub mod converge;
 
@@ -46,6 +47,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::List(a)) => run_list(a),
         Some(Command::Brdf(a)) => brdf::run(a),
         Some(Command::Converge(a)) => converge::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
     }
 }
 
