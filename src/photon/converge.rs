@@ -262,7 +262,9 @@ pub fn run(
     let last = rows.last().copied();
     let rate = last.map_or(f64::NAN, |r| r.photons as f64 / r.seconds.max(1e-9));
     let target = target.map(|t| {
-        let hit = rows.iter().find(|r| r.fitted && r.rel_rmse_net <= t);
+        // Any row counts: its net error already has the reference's noise taken out, even
+        // where that noise is too large for the row to enter the slope fit.
+        let hit = rows.iter().find(|r| r.rel_rmse_net <= t);
         let predicted_photons = ((t.ln() - intercept) / slope).exp();
         Reach {
             rel_rmse: t,
