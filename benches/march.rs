@@ -1,11 +1,11 @@
-//! The march kernel: the fast model's f32 lanes against the scalar f64 kernel (`ideal`, the
+//! The march kernels: the fast model's closed-form flights and the lanes model's f32 lanes against the scalar f64 kernel (`ideal`, the
 //! model it mirrors), and the faithful `dweet` model, in march steps per second.
 //!
 //! Run: `cargo bench --bench march -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use dweet::photon::march::{cell_of, fly, Event, Limits};
-use dweet::photon::models::{fast, ideal::IdealModel, Model, ModelKind};
+use dweet::photon::models::{fast, ideal::IdealModel, lanes, Model, ModelKind};
 use dweet::photon::scene::Scene;
 use dweet::photon::{Config, PhotonDweet};
 use std::hint::black_box;
@@ -43,10 +43,27 @@ fn bench(c: &mut Criterion) {
 
     let steps = fast::trace_range(&s, 0, 0, PHOTONS, Limits::default(), &mut hits).steps;
     g.throughput(Throughput::Elements(steps));
-    g.bench_function("fast_lanes_2048_photons", |b| {
+    g.bench_function("fast_closed_form_2048_photons", |b| {
         b.iter(|| {
             hits.clear();
             black_box(fast::trace_range(
+                &s,
+                0,
+                0,
+                PHOTONS,
+                Limits::default(),
+                &mut hits,
+            ))
+        })
+    });
+
+    hits.clear();
+    let steps = lanes::trace_range(&s, 0, 0, PHOTONS, Limits::default(), &mut hits).steps;
+    g.throughput(Throughput::Elements(steps));
+    g.bench_function("lanes_f32_2048_photons", |b| {
+        b.iter(|| {
+            hits.clear();
+            black_box(lanes::trace_range(
                 &s,
                 0,
                 0,

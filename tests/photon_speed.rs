@@ -52,7 +52,14 @@ fn bench_json_has_its_fields() {
             .map(|s| s["steps"].as_f64().unwrap() / s["seconds"].as_f64().unwrap())
             .collect();
         rates.sort_by(f64::total_cmp);
-        assert_eq!(num("steps_per_second"), rates[1]);
+        // (serde_json parses floats to within an ulp, not always to the printed value.)
+        let rel = (num("steps_per_second") - rates[1]).abs() / rates[1];
+        assert!(
+            rel < 1e-12,
+            "{} against {}",
+            num("steps_per_second"),
+            rates[1]
+        );
         // Steps per photon is what the samples add up to, and it is a flight through the room
         // (a straight flight across it is over 60 steps).
         let (steps, photons) = samples.iter().fold((0.0, 0.0), |(a, b), s| {
@@ -100,7 +107,12 @@ fn traced(model: ModelKind, threads: usize, chunks: &[u64]) -> PhotonDweet {
 
 #[test]
 fn maps_do_not_depend_on_threads_or_chunks() {
-    for model in [ModelKind::Cube, ModelKind::Ideal, ModelKind::Fast] {
+    for model in [
+        ModelKind::Cube,
+        ModelKind::Ideal,
+        ModelKind::Fast,
+        ModelKind::Lanes,
+    ] {
         let one = traced(model, 1, &[20_000]);
         for (threads, chunks) in [(2, vec![20_000]), (3, vec![1, 2047, 7_000, 10_952])] {
             let other = traced(model, threads, &chunks);
@@ -116,26 +128,53 @@ fn maps_do_not_depend_on_threads_or_chunks() {
     }
 }
 
+/// Counts that differ between two maps, summed over cells.
+fn count_difference(a: &PhotonDweet, b: &PhotonDweet) -> u64 {
+    let mut m = std::collections::BTreeMap::new();
+    for (c, n) in a.map().cells() {
+        *m.entry(c).or_insert(0i64) += n as i64;
+    }
+    for (c, n) in b.map().cells() {
+        *m.entry(c).or_insert(0i64) -= n as i64;
+    }
+    m.values().map(|v| v.unsigned_abs()).sum()
+}
+
 #[test]
-fn fast_is_ideal_in_f32() {
+fn lanes_is_ideal_in_f32() {
     // The same random numbers with f32 positions: the maps agree closely, not exactly.
-    let (fast, ideal) = (
-        traced(ModelKind::Fast, 0, &[40_000]),
+    let (lanes, ideal) = (
+        traced(ModelKind::Lanes, 0, &[40_000]),
         traced(ModelKind::Ideal, 0, &[40_000]),
     );
-    let (f, i) = (fast.map().cells(), ideal.map().cells());
-    let diff: u64 = {
-        let mut m = std::collections::BTreeMap::new();
-        for (c, n) in &f {
-            *m.entry(*c).or_insert(0i64) += *n as i64;
-        }
-        for (c, n) in &i {
-            *m.entry(*c).or_insert(0i64) -= *n as i64;
-        }
-        m.values().map(|v| v.unsigned_abs()).sum()
-    };
+    let diff = count_difference(&lanes, &ideal);
     let total = ideal.map().total();
-    assert!(fast.map().total().abs_diff(total) * 100 < total, "totals");
+    assert!(lanes.map().total().abs_diff(total) * 100 < total, "totals");
     assert!(diff * 50 < total, "{diff} of {total} counts differ");
     assert!(diff > 0, "f32 and f64 positions should differ somewhere");
+}
+
+#[test]
+fn fast_is_ideal_solved() {
+    // The same random numbers and f64 positions, each flight solved rather than marched: the
+    // maps agree but for the rare landing the march's rounding moves (none in these photons,
+    // at most a few counts), and every photon takes the same steps.
+    for scale in [1, 3] {
+        let run = |model| {
+            let mut d = PhotonDweet::new(Config {
+                model,
+                scale,
+                ..Config::default()
+            })
+            .unwrap();
+            d.trace(40_000);
+            d
+        };
+        let (fast, ideal) = (run(ModelKind::Fast), run(ModelKind::Ideal));
+        let diff = count_difference(&fast, &ideal);
+        assert!(diff <= 4, "scale {scale}: {diff} counts differ");
+        assert_eq!(fast.map().total(), ideal.map().total());
+        assert!(fast.steps().abs_diff(ideal.steps()) <= 4, "steps");
+        assert!(fast.steps() > 40_000 * 60 * scale as u64);
+    }
 }

@@ -245,7 +245,7 @@ pub fn measure(cfg: &BrdfConfig) -> anyhow::Result<BrdfResult> {
         d[t1] = wi.sin() * phi.cos();
         d[t2] = wi.sin() * phi.sin();
         let len = match cfg.model {
-            ModelKind::Ideal | ModelKind::Fast => 1.0,
+            ModelKind::Ideal | ModelKind::Fast | ModelKind::Lanes => 1.0,
             _ => cube_length(d, rng.unit()),
         };
         let step = d.map(|v| v * len);
@@ -267,7 +267,9 @@ pub fn measure(cfg: &BrdfConfig) -> anyhow::Result<BrdfResult> {
                 limits,
             ),
             // f32 steps in the f64 kernel: the fast model's directions, not its f32 positions.
-            ModelKind::Fast => shoot(&mut FastModel::new(cfg.seed, i), solid, start, step, limits),
+            ModelKind::Fast | ModelKind::Lanes => {
+                shoot(&mut FastModel::new(cfg.seed, i), solid, start, step, limits)
+            }
         };
         let landings = shot.landings;
         let mut first: Option<usize> = None; // escape bin of the first new step, if it points out
@@ -398,7 +400,7 @@ pub fn direct_light(model: ModelKind, photons: u64, height: f64, seed: u64) -> V
             }
             ModelKind::Cube => f(&mut CubeModel::new(seed ^ STREAM, i)),
             ModelKind::Ideal => f(&mut IdealModel::new(seed ^ STREAM, i)),
-            ModelKind::Fast => f(&mut FastModel::new(seed ^ STREAM, i)),
+            ModelKind::Fast | ModelKind::Lanes => f(&mut FastModel::new(seed ^ STREAM, i)),
         };
         if let Some((_, Some(p))) = out {
             ring_of([p[0], p[1], p[2]]);

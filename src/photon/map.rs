@@ -23,6 +23,14 @@ pub trait CellMap: Send + Sync + std::fmt::Debug {
             self.add(c);
         }
     }
+    /// Adds one count to each cell of every batch, in any order (the counts are the same as
+    /// adding them one by one). Called inside the tracing pool, so a map may spread the work
+    /// over its threads.
+    fn add_batches(&mut self, batches: &[Vec<Cell>]) {
+        for b in batches {
+            self.add_all(b);
+        }
+    }
     /// The count of `cell` (0 if never hit: the JavaScript's `undefined`).
     fn get(&self, cell: Cell) -> u32;
     /// Every cell with a count, sorted by key.
@@ -109,6 +117,43 @@ impl CellMap for DenseGrid {
     fn add_all(&mut self, cells: &[Cell]) {
         for &c in cells {
             self.add(c);
+        }
+    }
+
+    /// On the pool's threads: each batch's grid cells are counted with atomic saturating adds
+    /// (integer adds of one, so the result does not depend on their order), the few cells
+    /// outside the grid afterwards, in order.
+    fn add_batches(&mut self, batches: &[Vec<Cell>]) {
+        use rayon::prelude::*;
+        use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+        const { assert!(std::mem::align_of::<AtomicU32>() == std::mem::align_of::<u32>()) };
+        let n: usize = batches.iter().map(Vec::len).sum();
+        if batches.len() < 2 || rayon::current_num_threads() < 2 {
+            return batches.iter().for_each(|b| self.add_all(b));
+        }
+        // SAFETY: AtomicU32 has the size, bit validity and (asserted above) alignment of u32,
+        // and `self.counts` is borrowed mutably here, so these atomics are its only access.
+        let counts: &[AtomicU32] =
+            unsafe { &*(self.counts.as_mut_slice() as *mut [u32] as *const [AtomicU32]) };
+        let grid = &*self;
+        let outside: Vec<Vec<Cell>> = batches
+            .par_iter()
+            .map(|b| {
+                let mut out = Vec::new();
+                for &c in b {
+                    match grid.index(c) {
+                        Some(i) => {
+                            let _ = counts[i].fetch_update(Relaxed, Relaxed, |v| v.checked_add(1));
+                        }
+                        None => out.push(c),
+                    }
+                }
+                out
+            })
+            .collect();
+        self.total += (n - outside.iter().map(Vec::len).sum::<usize>()) as u64;
+        for c in outside.iter().flatten() {
+            self.add(*c);
         }
     }
 
@@ -217,6 +262,42 @@ pub fn for_bounds(lo: Cell, hi: Cell) -> (Box<dyn CellMap>, Option<String>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn batches_in_parallel_count_as_one_by_one() {
+        let (lo, hi) = ([-10, -5, -3], [4, 2, 7]);
+        let mut s = 99u64;
+        let batches: Vec<Vec<Cell>> = (0..16)
+            .map(|_| {
+                (0..5000)
+                    .map(|_| {
+                        s = s
+                            .wrapping_mul(6364136223846793005)
+                            .wrapping_add(1442695040888963407);
+                        // Mostly inside, some outside, many on the same few cells.
+                        let r = |sh: u32, m: u64| ((s >> sh) % m) as i32;
+                        [r(10, 18) - 12, r(20, 9) - 5, r(30, 12) - 4]
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut one = DenseGrid::new(lo, hi).unwrap();
+        batches.iter().for_each(|b| one.add_all(b));
+        for threads in [1, 2, 4] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut par = DenseGrid::new(lo, hi).unwrap();
+            par.counts[0] = u32::MAX - 3; // saturates in parallel too
+            pool.install(|| par.add_batches(&batches));
+            let mut expect = one.clone();
+            expect.counts[0] = (u32::MAX - 3).saturating_add(one.counts[0]);
+            assert_eq!(par.cells(), expect.cells(), "{threads} threads");
+            assert_eq!(par.total(), one.total());
+        }
+        assert!(one.outside.len() > 10 && one.counts[0] > 4);
+    }
 
     #[test]
     fn grid_and_hash_agree_inside_and_outside() {

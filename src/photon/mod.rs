@@ -261,6 +261,13 @@ impl PhotonDweet {
                     (t.steps, t.capped)
                 })
             }
+            ModelKind::Lanes => {
+                let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
+                self.trace_batches(n, |from, to, hits| {
+                    let t = models::lanes::trace_range(&scene, seed, from, to, limits, hits);
+                    (t.steps, t.capped)
+                })
+            }
         }
     }
 
@@ -344,21 +351,25 @@ impl PhotonDweet {
         let batches: Vec<(u64, u64)> = (0..n.div_ceil(BATCH))
             .map(|b| (first + b * BATCH, (first + n).min(first + (b + 1) * BATCH)))
             .collect();
-        let results: Vec<(Vec<march::Cell>, u64, u64)> = self.pool.install(|| {
-            batches
+        let map = &mut self.map;
+        let (steps, capped) = self.pool.install(|| {
+            let results: Vec<(Vec<march::Cell>, u64, u64)> = batches
                 .par_iter()
                 .map(|&(from, to)| {
                     let mut hits = Vec::with_capacity(4 * (to - from) as usize);
                     let (steps, capped) = run(from, to, &mut hits);
                     (hits, steps, capped)
                 })
-                .collect()
+                .collect();
+            let (hits, tallies): (Vec<_>, Vec<_>) =
+                results.into_iter().map(|(h, s, c)| (h, (s, c))).unzip();
+            map.add_batches(&hits);
+            tallies
+                .into_iter()
+                .fold((0, 0), |(s, c), (ds, dc)| (s + ds, c + dc))
         });
-        for (hits, steps, capped) in results {
-            self.map.add_all(&hits);
-            self.steps += steps;
-            self.capped += capped;
-        }
+        self.steps += steps;
+        self.capped += capped;
         self.emitted += n;
     }
 

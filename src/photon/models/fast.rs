@@ -1,45 +1,41 @@
-//! The fast model: the [`ideal`](super::ideal) model's semantics in f32, marched eight photons
-//! at a time in structure-of-arrays lanes.
+//! The fast model: the [`ideal`](super::ideal) model with each flight solved in closed form
+//! instead of marched.
 //!
 //! **Why `ideal`.** It is the model whose physics is known (Lambert at one rattle, tested in
-//! `tests/photon_brdf.rs`), so a fast image of it converges to something worth converging to,
-//! and its steps are unit vectors: no step near zero, so no photon is ever stuck in the air, and
-//! a flight's length is bounded by the room, which keeps the lanes busy evenly. Its f64
-//! implementation stays the reference.
+//! `tests/photon_brdf.rs`), so a fast image of it converges to something worth converging to.
+//! Its step-by-step implementation stays the reference.
 //!
 //! **What is the same.** Photon `i` draws exactly the ideal model's random numbers: the same
-//! per-photon xoshiro256++ stream, the same unit-sphere directions and emission phase, computed
-//! in f64 and only then rounded to f32. So the fast and the ideal photon `i` start at the same
-//! point (to f32) with the same step (to f32), and every difference between the two maps comes
-//! from f32 positions: an f32 sum of steps drifts from the f64 sum by about 2⁻²⁴ of the
-//! coordinate per step, which near the scale-15 room's far walls (coordinate ~1900) is 1e-4 of
-//! a unit per step. That is what issue 5 measures against the f64 model.
+//! per-photon xoshiro256++ stream, the same unit-sphere directions (the azimuth's sine and
+//! cosine from [`sin_cos_turns`], within 1e-15 of libm's) and the same emission phase, in f64.
 //!
-//! **How it is fast.** [`trace_range`] keeps [`LANES`] photons in flight. Each iteration adds
-//! every lane's step to its position and tests all lanes against the room and the block with
-//! comparisons only (no branches), giving a bit mask; the loop exits only when some lane landed
-//! inside a surface (about one iteration in ten), and that lane is handled alone: its cell is
-//! recorded, it is redirected or absorbed, and an absorbed lane takes the next photon. The solid
-//! test is the scene's float box test ([`Scene::solid`]), in f32.
+//! **What is solved.** Between two landings a photon moves by the same step `s` from a point
+//! `p` in the air, so the march's landing is the first whole `k ≥ 1` with `p + k·s` solid. The
+//! air is the open room box minus the open block box, so on each axis the `k` that keep
+//! `p + k·s` inside a box form an open interval with ends `(lo - p)/s` and `(hi - p)/s`:
+//! the room is left at the smallest of its axes' far ends (rounded up: on the wall is
+//! solid), and the block is entered at the first whole number past the largest near end, if
+//! that is before the smallest far end. [`first_landing`] takes the earlier of the two. That is
+//! the march's answer in exact arithmetic, found with three multiplies per axis, instead of
+//! `k` steps (82 steps a photon on average in the dweet's room, 500 in the scale-15 room).
 //!
-//! **Caps.** A step is a unit vector, so a photon lands within the room's diagonal; the step
-//! cap ([`Limits::max_steps`]) is still checked for every lane, every [`CAP_CHECK`] iterations
-//! and at every landing, so a capped flight may run up to that many steps past it.
-
-// Lane code indexes several arrays by the same lane or axis: index loops read clearer there.
-#![allow(clippy::needless_range_loop)]
+//! **Where it differs from `ideal`.** `ideal` sums the step `k` times, `fast` computes
+//! `p + k·s` once: the positions differ by the f64 rounding of that sum (about `k·2⁻⁵³` of the
+//! coordinate), which moves a landing to the neighbouring step only when the march passes
+//! within about 1e-13 of a face. So the two maps agree cell for cell for nearly every photon
+//! (tested: [`tests`]), and where they differ, `fast` is the one nearer exact arithmetic. The
+//! quotients are rounded too, so every landing is checked with the scene's own test: if `p +
+//! k·s` is not solid the flight goes on from there, and if `p + (k-1)·s` is, it lands there.
+//!
+//! **Caps.** Steps are counted as the march would take them (`k` a flight, one a rattle), and
+//! a flight that would pass [`Limits::max_steps`] is stopped there and counted as capped.
 
 use super::{Model, PhotonRng, Stepper};
 use crate::photon::march::{cell_of, Cell, Limits};
 use crate::photon::scene::{Scene, Vec3};
 
-/// Photons in flight at once in [`trace_range`].
-pub const LANES: usize = 8;
-
-/// How often (in iterations) every lane's step count is checked against the cap.
-pub const CAP_CHECK: u64 = 1024;
-
-/// Photon `index`'s fast model: the ideal model's random numbers, rounded to f32.
+/// Photon `index`'s fast model: the ideal model's random numbers (and, for the `lanes` model,
+/// the same rounded to f32).
 #[derive(Debug, Clone)]
 pub struct FastModel(PhotonRng);
 
@@ -77,10 +73,10 @@ impl FastModel {
 }
 
 impl Stepper for FastModel {
-    /// The f32 step, widened back to f64 (for the BRDF instrument's f64 kernel).
+    /// The ideal model's next step ([`FastModel::sphere`]).
     #[inline]
     fn redirect(&mut self, _pos: Vec3, _step: Vec3) -> Vec3 {
-        self.step32().map(f64::from)
+        self.sphere()
     }
 }
 
@@ -88,7 +84,7 @@ impl Model for FastModel {
     fn emit(&mut self) -> (Vec3, Vec3) {
         let d = self.sphere();
         let u = self.0.unit();
-        (d.map(|v| v * u), d.map(|v| v as f32 as f64))
+        (d.map(|v| v * u), d)
     }
 }
 
@@ -139,27 +135,6 @@ pub fn sin_cos_turns(u: f64) -> (f64, f64) {
     (a * sign(q), b * sign(q + 1))
 }
 
-/// The room's air and the block as f32 bounds.
-#[derive(Debug, Clone, Copy)]
-struct Boxes {
-    room_lo: [f32; 3],
-    room_hi: [f32; 3],
-    block_lo: [f32; 3],
-    block_hi: [f32; 3],
-}
-
-impl Boxes {
-    fn of(s: &Scene) -> Boxes {
-        let f = |v: Vec3| v.map(|c| c as f32);
-        Boxes {
-            room_lo: f(s.room.lo),
-            room_hi: f(s.room.hi),
-            block_lo: f(s.block.lo),
-            block_hi: f(s.block.hi),
-        }
-    }
-}
-
 /// What a range of photons did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Tally {
@@ -169,124 +144,60 @@ pub struct Tally {
     pub capped: u64,
 }
 
-/// The lanes: positions, steps and per-photon state, structure of arrays.
-struct Lanes {
-    p: [[f32; LANES]; 3],
-    s: [[f32; LANES]; 3],
-    born: [u64; LANES],
-    live: [bool; LANES],
-    rng: [FastModel; LANES],
+/// `p + k·s`, the march's position after `k` steps, computed once.
+#[inline(always)]
+fn advance(p: Vec3, s: Vec3, k: f64) -> Vec3 {
+    [p[0] + k * s[0], p[1] + k * s[1], p[2] + k * s[2]]
 }
 
-/// Solid mask of all lanes: bit `l` set when lane `l` is outside the room's air or inside the
-/// block (the portable form of [`march`]'s test).
-#[cfg(any(not(target_arch = "x86_64"), test))]
+/// `v.floor()` without a libm call (x86-64's baseline has no `roundsd`): exact for |v| < 2^52,
+/// where the integer conversion truncates exactly; other values, infinities and NaN pass to
+/// libm.
 #[inline(always)]
-fn solid_mask(b: &Boxes, p: &[[f32; LANES]; 3]) -> u32 {
-    let mut m = 0u32;
-    for l in 0..LANES {
-        let (x, y, z) = (p[0][l], p[1][l], p[2][l]);
-        let room = (x > b.room_lo[0])
-            & (x < b.room_hi[0])
-            & (y > b.room_lo[1])
-            & (y < b.room_hi[1])
-            & (z > b.room_lo[2])
-            & (z < b.room_hi[2]);
-        let block = (x > b.block_lo[0])
-            & (x < b.block_hi[0])
-            & (y > b.block_lo[1])
-            & (y < b.block_hi[1])
-            & (z > b.block_lo[2])
-            & (z < b.block_hi[2]);
-        m |= ((!room | block) as u32) << l;
-    }
-    m
-}
-
-/// One point's solid test, in f32: the lanes' test for one lane.
-#[inline(always)]
-fn solid1(b: &Boxes, p: [f32; 3]) -> bool {
-    let inside = |lo: [f32; 3], hi: [f32; 3]| (0..3).all(|a| p[a] > lo[a] && p[a] < hi[a]);
-    !inside(b.room_lo, b.room_hi) || inside(b.block_lo, b.block_hi)
-}
-
-/// Steps every lane until one lands inside a surface or `max` steps are taken; returns the
-/// landing mask (see [`solid_mask`]) and the steps taken. Portable form.
-#[cfg(not(target_arch = "x86_64"))]
-#[inline(always)]
-fn march(p: &mut [[f32; LANES]; 3], s: &[[f32; LANES]; 3], b: &Boxes, max: u64) -> (u32, u64) {
-    let mut n = 0;
-    loop {
-        for a in 0..3 {
-            for l in 0..LANES {
-                p[a][l] += s[a][l];
-            }
-        }
-        n += 1;
-        let m = solid_mask(b, p);
-        if m != 0 || n >= max {
-            return (m, n);
-        }
+fn floor(v: f64) -> f64 {
+    if v.abs() < 4503599627370496.0 {
+        let t = v as i64 as f64;
+        t - (t > v) as u8 as f64
+    } else {
+        v.floor()
     }
 }
 
-/// Steps every lane until one lands inside a surface or `max` steps are taken; returns the
-/// landing mask (see [`solid_mask`]) and the steps taken. SSE2 (every x86-64 has it): the
-/// positions stay in registers, four lanes to a register, and the test is vector compares.
-#[cfg(target_arch = "x86_64")]
+/// `v.ceil()` the same way.
 #[inline(always)]
-fn march(p: &mut [[f32; LANES]; 3], s: &[[f32; LANES]; 3], b: &Boxes, max: u64) -> (u32, u64) {
-    use std::arch::x86_64::*;
-    // SAFETY: SSE and SSE2 are part of x86-64, so the intrinsics are available; each load and
-    // store reads or writes 4 floats at 4*h with h < LANES/4, inside the arrays.
-    unsafe {
-        const H: usize = LANES / 4;
-        let ld = |v: &[f32; LANES], h: usize| _mm_loadu_ps(v.as_ptr().add(4 * h));
-        let mut pp: [[__m128; H]; 3] =
-            std::array::from_fn(|a| std::array::from_fn(|h| ld(&p[a], h)));
-        let ss: [[__m128; H]; 3] = std::array::from_fn(|a| std::array::from_fn(|h| ld(&s[a], h)));
-        let splat = |v: [f32; 3]| v.map(|c| _mm_set1_ps(c));
-        let (rlo, rhi, blo, bhi) = (
-            splat(b.room_lo),
-            splat(b.room_hi),
-            splat(b.block_lo),
-            splat(b.block_hi),
-        );
-        let mut n = 0;
-        let m = loop {
-            let mut m = 0u32;
-            for h in 0..H {
-                for a in 0..3 {
-                    pp[a][h] = _mm_add_ps(pp[a][h], ss[a][h]);
-                }
-                let inside = |lo: &[__m128; 3], hi: &[__m128; 3]| {
-                    let mut v =
-                        _mm_and_ps(_mm_cmpgt_ps(pp[0][h], lo[0]), _mm_cmplt_ps(pp[0][h], hi[0]));
-                    for a in 1..3 {
-                        v = _mm_and_ps(v, _mm_cmpgt_ps(pp[a][h], lo[a]));
-                        v = _mm_and_ps(v, _mm_cmplt_ps(pp[a][h], hi[a]));
-                    }
-                    _mm_movemask_ps(v) as u32
-                };
-                let (room, block) = (inside(&rlo, &rhi), inside(&blo, &bhi));
-                m |= ((!room & 0xF) | block) << (4 * h);
-            }
-            n += 1;
-            if m != 0 || n >= max {
-                break m;
-            }
-        };
-        for a in 0..3 {
-            for h in 0..H {
-                _mm_storeu_ps(p[a].as_mut_ptr().add(4 * h), pp[a][h]);
-            }
-        }
-        (m, n)
+fn ceil(v: f64) -> f64 {
+    -floor(-v)
+}
+
+/// The first whole number of steps `k ≥ 1` after which `p + k·s` is outside the room's air or
+/// inside the block, for `p` in the air, from the box faces (see the module comment); `inv` is
+/// `1/s` per axis. Infinite for a zero step. In exact arithmetic this is the march's landing;
+/// in f64 the caller checks it.
+#[inline(always)]
+pub fn first_landing(scene: &Scene, p: Vec3, inv: Vec3) -> f64 {
+    let (room, block) = (&scene.room, &scene.block);
+    let mut exit = f64::INFINITY;
+    let (mut near, mut far) = (f64::NEG_INFINITY, f64::INFINITY);
+    for a in 0..3 {
+        // A zero step gives ±inf here (and NaN for a point on a face, which min/max skip:
+        // the block's interval is then empty, as it is for a point on its open face).
+        let (r0, r1) = ((room.lo[a] - p[a]) * inv[a], (room.hi[a] - p[a]) * inv[a]);
+        exit = exit.min(r0.max(r1));
+        let (b0, b1) = ((block.lo[a] - p[a]) * inv[a], (block.hi[a] - p[a]) * inv[a]);
+        near = near.max(b0.min(b1));
+        far = far.min(b0.max(b1));
+    }
+    let leave = ceil(exit).max(1.0);
+    let enter = (floor(near) + 1.0).max(1.0);
+    if enter < far && enter < leave {
+        enter
+    } else {
+        leave
     }
 }
 
 /// Traces photons `from..to` of the fast model in the scene's room, pushing the cell of every
-/// landing onto `hits` (in an order that depends on the lanes; the counts do not).
+/// landing onto `hits`, photon by photon.
 pub fn trace_range(
     scene: &Scene,
     seed: u64,
@@ -295,101 +206,84 @@ pub fn trace_range(
     limits: Limits,
     hits: &mut Vec<Cell>,
 ) -> Tally {
-    let b = Boxes::of(scene);
-    let park = scene.light.map(|v| v as f32);
     let mut tally = Tally::default();
-    let mut next = from;
-    let mut it: u64 = 0;
-    let mut ln = Lanes {
-        p: [[0.0; LANES]; 3],
-        s: [[0.0; LANES]; 3],
-        born: [0; LANES],
-        live: [false; LANES],
-        rng: std::array::from_fn(|_| FastModel::new(seed, 0)),
-    };
-    // Puts the next photon in lane l, or parks the lane (zero step at the light: in the air).
-    let mut spawn = |ln: &mut Lanes, l: usize, it: u64| {
-        ln.born[l] = it;
-        if next < to {
-            let mut m = FastModel::new(seed, next);
-            let (start, step) = m.emit32(scene.light);
-            for a in 0..3 {
-                ln.p[a][l] = start[a];
-                ln.s[a][l] = step[a];
-            }
-            ln.rng[l] = m;
-            ln.live[l] = true;
-            next += 1;
-        } else {
-            for a in 0..3 {
-                ln.p[a][l] = park[a];
-                ln.s[a][l] = 0.0;
-            }
-            ln.live[l] = false;
-        }
-    };
-    for l in 0..LANES {
-        spawn(&mut ln, l, 0);
-    }
-    while ln.live.iter().any(|&v| v) {
-        let (landed, n) = march(&mut ln.p, &ln.s, &b, CAP_CHECK - it % CAP_CHECK);
-        it += n;
-        let mut bits = landed;
-        while bits != 0 {
-            let l = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            if !ln.live[l] {
-                continue;
-            }
-            // The landing and the rattles after it, in scalar f32 here: the same adds and the
-            // same test as the lanes, so the same flight, without a trip through the lanes for
-            // each rattle step. It ends in the air (escaped: back to the lanes) or absorbed.
-            let mut p = [ln.p[0][l], ln.p[1][l], ln.p[2][l]];
-            let (mut r, mut extra) = (1u32, 0u64);
-            let absorbed = loop {
-                hits.push(cell_of(p.map(f64::from)));
-                if r > limits.rattles {
-                    break true;
-                }
-                let s = ln.rng[l].step32();
-                for a in 0..3 {
-                    p[a] += s[a];
-                    ln.s[a][l] = s[a];
-                }
-                extra += 1;
-                if !solid1(&b, p) {
-                    break false;
-                }
-                r += 1;
-            };
-            // Steps are counted as `it - born`: the scalar steps move `born` back.
-            ln.born[l] = ln.born[l].wrapping_sub(extra);
-            if absorbed {
-                tally.steps += it.wrapping_sub(ln.born[l]);
-                spawn(&mut ln, l, it);
-            } else {
-                for a in 0..3 {
-                    ln.p[a][l] = p[a];
-                }
-            }
-        }
-        if it % CAP_CHECK == 0 {
-            for l in 0..LANES {
-                if ln.live[l] && it.wrapping_sub(ln.born[l]) >= limits.max_steps {
-                    tally.steps += it.wrapping_sub(ln.born[l]);
-                    tally.capped += 1;
-                    spawn(&mut ln, l, it);
-                }
-            }
-        }
+    for i in from..to {
+        let mut m = FastModel::new(seed, i);
+        let (off, step) = m.emit();
+        let start = advance(scene.light, off, 1.0);
+        let (steps, capped) = fly(scene, &mut m, start, step, limits, hits);
+        tally.steps += steps;
+        tally.capped += capped as u64;
     }
     tally
+}
+
+/// One photon's flights and landings from `p` with step `s`, until it is absorbed or capped:
+/// the march kernel's semantics ([`crate::photon::march::fly`]) with each flight solved.
+/// Returns the steps taken and whether the cap stopped it.
+#[inline]
+pub fn fly(
+    scene: &Scene,
+    m: &mut FastModel,
+    mut p: Vec3,
+    mut s: Vec3,
+    limits: Limits,
+    hits: &mut Vec<Cell>,
+) -> (u64, bool) {
+    let max = limits.max_steps as f64;
+    let mut steps = 0u64;
+    loop {
+        // The flight: from the air to the first landing.
+        let inv = s.map(|v| 1.0 / v);
+        let mut k = if scene.solid(p) {
+            1.0 // a start inside a surface: the march's first step, whatever it reaches
+        } else {
+            first_landing(scene, p, inv)
+        };
+        if !(k <= max - steps as f64) {
+            return (limits.max_steps, true);
+        }
+        let mut q = advance(p, s, k);
+        if !scene.solid(q) {
+            // The quotients rounded short of the face: go on from here.
+            steps += k as u64;
+            p = q;
+            continue;
+        }
+        if k > 1.0 {
+            let before = advance(p, s, k - 1.0);
+            if scene.solid(before) {
+                (k, q) = (k - 1.0, before); // rounded past it by one step
+            }
+        }
+        steps += k as u64;
+        // The landing and its rattles, step by step, as the march does them.
+        let mut r = 1u32;
+        loop {
+            hits.push(cell_of(q));
+            if r > limits.rattles {
+                // Absorbed. (The march draws one more step here, which nothing uses.)
+                return (steps, false);
+            }
+            if steps >= limits.max_steps {
+                return (steps, true);
+            }
+            s = m.sphere();
+            q = advance(q, s, 1.0);
+            steps += 1;
+            if !scene.solid(q) {
+                break; // escaped: a new flight from the air
+            }
+            r += 1;
+        }
+        p = q;
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::photon::march::fly;
+    use crate::photon::march::fly as march_fly;
     use crate::photon::models::ideal::IdealModel;
 
     #[test]
@@ -429,108 +323,129 @@ mod tests {
 
     /// The lanes against the f64 kernel on the f32-rounded start: over a short flight the
     /// cells of every landing agree almost always (f32 drift moves a rare landing by a cell).
+    /// Photon for photon, the closed-form flights against `ideal`'s march (same numbers, f64):
+    /// the same steps and the same landing cells, but for the rare photon whose march passes
+    /// within rounding of a face.
     #[test]
-    fn lanes_agree_with_the_scalar_kernel() {
-        let s = Scene::dweet();
-        let n = 2000;
-        let mut lanes = Vec::new();
-        let t = trace_range(&s, 3, 0, n, Limits::default(), &mut lanes);
-        let mut scalar = Vec::new();
-        let mut steps = 0;
-        for i in 0..n {
-            let mut m = FastModel::new(3, i);
-            let (start, step) = m.emit32(s.light);
-            let f = fly(
-                |p| s.solid(p),
-                &mut m,
-                start.map(f64::from),
-                step.map(f64::from),
-                Limits::default(),
-                |e| {
-                    if let crate::photon::march::Event::Hit(p) = e {
-                        scalar.push(cell_of(p));
-                    }
-                    true
-                },
-            );
-            steps += f.steps;
-        }
-        assert_eq!(t.capped, 0);
-        let rel = (t.steps as f64 - steps as f64).abs() / steps as f64;
-        assert!(rel < 0.01, "steps {} against {steps}", t.steps);
-        lanes.sort_unstable();
-        scalar.sort_unstable();
-        let common = {
-            let (mut i, mut j, mut c) = (0, 0, 0);
-            while i < lanes.len() && j < scalar.len() {
-                match lanes[i].cmp(&scalar[j]) {
-                    std::cmp::Ordering::Equal => (c, i, j) = (c + 1, i + 1, j + 1),
-                    std::cmp::Ordering::Less => i += 1,
-                    std::cmp::Ordering::Greater => j += 1,
-                }
+    fn closed_form_is_the_march() {
+        for scale in [1, 4] {
+            let s = Scene::scaled(scale).unwrap();
+            let n = 20_000;
+            let (mut differ, mut total_steps) = (0, 0);
+            for i in 0..n {
+                let mut hits = Vec::new();
+                let t = trace_range(&s, 3, i, i + 1, Limits::default(), &mut hits);
+                let mut m = IdealModel::new(3, i);
+                let (off, step) = m.emit();
+                let start = [0, 1, 2].map(|a| s.light[a] + off[a]);
+                let mut marched = Vec::new();
+                let f = march_fly(
+                    |p| s.solid(p),
+                    &mut m,
+                    start,
+                    step,
+                    Limits::default(),
+                    |e| {
+                        if let crate::photon::march::Event::Hit(p) = e {
+                            marched.push(cell_of(p));
+                        }
+                        true
+                    },
+                );
+                assert_eq!(t.capped, 0);
+                total_steps += f.steps;
+                differ += (hits != marched || t.steps != f.steps) as u32;
             }
-            c
-        };
-        assert!(
-            common as f64 > 0.97 * scalar.len() as f64,
-            "{common} of {} landings in the same cells",
-            scalar.len()
+            assert!(total_steps > 60 * n * scale as u64, "{total_steps}");
+            assert!(differ <= 2, "scale {scale}: {differ} of {n} photons differ");
+        }
+    }
+
+    #[test]
+    fn floor_and_ceil_are_libms() {
+        let mut r = PhotonRng::new(0, 4);
+        let special = [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.5,
+            -3.0,
+            4503599627370495.5,
+            1e300,
+        ];
+        for k in 0..100_000 {
+            let v = special
+                .get(k)
+                .copied()
+                .unwrap_or_else(|| r.signed() * 10f64.powi(k as i32 % 20));
+            assert_eq!(floor(v), v.floor(), "{v}");
+            assert_eq!(ceil(v), v.ceil(), "{v}");
+        }
+        assert!(floor(f64::NAN).is_nan() && ceil(f64::INFINITY) == f64::INFINITY);
+    }
+
+    #[test]
+    fn first_landing_on_faces_and_axes() {
+        let s = Scene::dweet();
+        let inv = |v: Vec3| v.map(|c| 1.0 / c);
+        // Straight down from y = 10.5 with steps of 1: y = 65 is the floor, reached at k = 55
+        // (10.5 + 55 = 65.5 > 65); at x = 10 the block is not in the way.
+        assert_eq!(
+            first_landing(&s, [10.0, 10.5, 10.0], inv([0.0, 1.0, 0.0])),
+            55.0
         );
+        // Exactly onto the floor: y = 65 is not strictly inside, so solid at k = 55.
+        assert_eq!(
+            first_landing(&s, [10.0, 10.0, 10.0], inv([0.0, 1.0, 0.0])),
+            55.0
+        );
+        // Along +Z at the block's height: it starts at z = 55, entered past it at k = 45.5 -> 46.
+        assert_eq!(
+            first_landing(&s, [50.0, 50.0, 9.5], inv([0.0, 0.0, 1.0])),
+            46.0
+        );
+        // Along the block's face plane x = 39 (open box: not inside): on to the far wall.
+        assert_eq!(
+            first_landing(&s, [39.0, 50.0, 9.5], inv([0.0, 0.0, 1.0])),
+            120.0
+        );
+        // A zero step never lands.
+        assert_eq!(first_landing(&s, [10.0; 3], inv([0.0; 3])), f64::INFINITY);
     }
 
     #[test]
-    fn lanes_do_not_change_a_photons_flight() {
-        // Photon 10 traced alone and among others gives the same landings.
-        let s = Scene::dweet();
-        let mut alone = Vec::new();
-        let a = trace_range(&s, 0, 10, 11, Limits::default(), &mut alone);
-        let mut all = Vec::new();
-        trace_range(&s, 0, 0, 10, Limits::default(), &mut all);
-        let before = all.len();
-        let mut with = Vec::new();
-        let b = trace_range(&s, 0, 0, 11, Limits::default(), &mut with);
-        with.sort_unstable();
-        let mut expect = all.clone();
-        expect.extend(&alone);
-        expect.sort_unstable();
-        assert_eq!(with, expect);
-        assert!(b.steps > a.steps && before > 0);
-    }
-
-    #[test]
-    fn vector_test_is_the_scalar_test() {
-        let s = Scene::dweet();
-        let b = Boxes::of(&s);
-        let mut r = PhotonRng::new(1, 2);
-        for _ in 0..20_000 {
-            // Points around the room and the block, some exactly on their faces.
-            let mut p = [[0f32; LANES]; 3];
-            for a in 0..3 {
-                for l in 0..LANES {
-                    let v = r.unit() * 140.0 - 5.0;
-                    p[a][l] = if l == 3 { v.round() as f32 } else { v as f32 };
-                }
-            }
-            let before = p;
-            let (m, n) = march(&mut p, &[[0.0; LANES]; 3], &b, 1);
-            assert_eq!((m, n, p), (solid_mask(&b, &before), 1, before));
-            for l in 0..LANES {
-                let q = [0, 1, 2].map(|a| p[a][l] as f64);
-                assert_eq!(m >> l & 1 == 1, s.solid(q), "{q:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn the_cap_stops_flights() {
+    fn stiff_flights_are_capped_and_counted() {
         let s = Scene::dweet();
         let lim = Limits {
-            rattles: 1000,
-            max_steps: 5000,
+            rattles: 1,
+            max_steps: 1000,
         };
         let mut hits = Vec::new();
-        let t = trace_range(&s, 0, 0, 50, lim, &mut hits);
-        assert!(t.capped > 0, "{t:?}");
-        assert!(t.steps <= 50 * (5000 + CAP_CHECK), "{t:?}");
+        let mut m = FastModel::new(0, 0);
+        // A zero step: capped at once, at the cap's steps.
+        assert_eq!(
+            fly(&s, &mut m, [10.0; 3], [0.0; 3], lim, &mut hits),
+            (1000, true)
+        );
+        // A tiny step toward a wall 10 units away would take 10^7 steps: capped.
+        let r = fly(&s, &mut m, [10.0; 3], [-1e-6, 0.0, 0.0], lim, &mut hits);
+        assert_eq!(r, (1000, true));
+        assert!(hits.is_empty());
+        // A start inside the block: the first step lands there and counts a cell.
+        let r = fly(
+            &s,
+            &mut m,
+            [50.0, 50.0, 60.0],
+            [0.0, 0.0, 0.5],
+            lim,
+            &mut hits,
+        );
+        assert!(
+            !r.1 && hits.first() == Some(&cell_of([50.0, 50.0, 60.5])),
+            "{r:?} {hits:?}"
+        );
     }
 }

@@ -8,8 +8,10 @@
 //!   photon: the dweet's step shape without its shortcuts.
 //! - [`ideal`]: a unit step in a uniformly random direction, with a uniformly random depth at
 //!   the first landing: the write-up's analysis, which should give Lambert's law.
-//! - [`fast`]: `ideal`'s random numbers with f32 positions, marched eight photons at a time;
-//!   `ideal` is its f64 reference.
+//! - [`fast`]: `ideal` with each flight between two landings solved in closed form instead of
+//!   marched (the same random numbers; `ideal` is its step-by-step reference).
+//! - [`lanes`]: `ideal`'s random numbers with f32 positions, marched eight photons at a time in
+//!   SSE lanes: the march kernel at full speed, and the measured case of f32 against f64.
 //!
 //! Comparing them measures what each shortcut costs (`dweet brdf`).
 
@@ -17,11 +19,10 @@ pub mod cube;
 pub mod dweet;
 pub mod fast;
 pub mod ideal;
+pub mod lanes;
 
 pub use super::march::Stepper;
 use super::scene::Vec3;
-use rand_xoshiro::rand_core::{Rng, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// A photon model: where a photon's flight starts, and (as a [`Stepper`]) how it rattles.
 pub trait Model: Stepper {
@@ -39,17 +40,20 @@ pub enum ModelKind {
     Cube,
     /// Unit-sphere steps, uniform depth, good PRNG.
     Ideal,
-    /// `ideal` in f32 lanes: the fast path.
+    /// `ideal` with closed-form flights: the fast path.
     Fast,
+    /// `ideal` marched in f32 lanes.
+    Lanes,
 }
 
 impl ModelKind {
     /// Every model, in `--model` help order.
-    pub const ALL: [ModelKind; 4] = [
+    pub const ALL: [ModelKind; 5] = [
         ModelKind::Dweet,
         ModelKind::Cube,
         ModelKind::Ideal,
         ModelKind::Fast,
+        ModelKind::Lanes,
     ];
 
     /// The model's name on the command line.
@@ -59,6 +63,7 @@ impl ModelKind {
             ModelKind::Cube => "cube",
             ModelKind::Ideal => "ideal",
             ModelKind::Fast => "fast",
+            ModelKind::Lanes => "lanes",
         }
     }
 
@@ -68,7 +73,9 @@ impl ModelKind {
             .into_iter()
             .find(|m| m.name() == s)
             .ok_or_else(|| {
-                anyhow::anyhow!("unknown model {s:?}: the models are dweet, cube, ideal, fast")
+                anyhow::anyhow!(
+                    "unknown model {s:?}: the models are dweet, cube, ideal, fast, lanes"
+                )
             })
     }
 }
@@ -81,20 +88,50 @@ impl std::fmt::Display for ModelKind {
 
 /// The good PRNG of the clean models: xoshiro256++ seeded per photon, so photon `index` gets
 /// the same numbers whichever thread traces it.
+///
+/// The generator is `rand_xoshiro`'s `Xoshiro256PlusPlus::seed_from_u64`, word for word
+/// (tested against the crate), written out here because seeding it through the crate goes
+/// through a byte buffer and took 20 ns, a tenth of a fast photon; this takes a few.
 #[derive(Debug, Clone)]
-pub struct PhotonRng(Xoshiro256PlusPlus);
+pub struct PhotonRng([u64; 4]);
 
 impl PhotonRng {
     /// The stream of photon `index` under `seed`.
+    #[inline]
     pub fn new(seed: u64, index: u64) -> Self {
-        let s = index ^ seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(17);
-        PhotonRng(Xoshiro256PlusPlus::seed_from_u64(s))
+        let mut x = index ^ seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(17);
+        // SplitMix64, as rand_xoshiro seeds from a u64.
+        let mut next = || {
+            x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        let s = [next(), next(), next(), next()];
+        // rand_xoshiro replaces an all-zero state (which SplitMix64 cannot give four times).
+        PhotonRng(s)
+    }
+
+    /// The next 64 bits (xoshiro256++).
+    #[inline]
+    pub fn next_u64(&mut self) -> u64 {
+        let s = &mut self.0;
+        let out = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
+        let t = s[1] << 17;
+        s[2] ^= s[0];
+        s[3] ^= s[1];
+        s[1] ^= s[2];
+        s[0] ^= s[3];
+        s[2] ^= t;
+        s[3] = s[3].rotate_left(45);
+        out
     }
 
     /// Uniform in [0, 1).
     #[inline]
     pub fn unit(&mut self) -> f64 {
-        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Uniform in [-1, 1).
@@ -126,6 +163,19 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("ideal"));
+    }
+
+    #[test]
+    fn rng_is_rand_xoshiros() {
+        use rand_xoshiro::rand_core::{Rng, SeedableRng};
+        for (seed, index) in [(0, 0), (0, 1), (1, 7), (u64::MAX, 12345), (42, u64::MAX)] {
+            let s = index ^ u64::wrapping_mul(seed, 0x9E37_79B9_7F4A_7C15).rotate_left(17);
+            let mut theirs = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(s);
+            let mut ours = PhotonRng::new(seed, index);
+            for _ in 0..100 {
+                assert_eq!(ours.next_u64(), theirs.next_u64());
+            }
+        }
     }
 
     #[test]
