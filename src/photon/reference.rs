@@ -36,8 +36,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
-/// The file format's version: part of the key, so a change rebuilds every reference.
-pub const FORMAT_VERSION: u32 = 1;
+/// The file format's version: part of the key, so a change rebuilds every reference. Also bumped
+/// when a model's counts change (2: the `fast` model solves its flights in f64).
+pub const FORMAT_VERSION: u32 = 2;
 /// The seeds of the two halves (runs use seed 0 unless told otherwise).
 pub const HALF_SEEDS: [u64; 2] = [0x5EED_0001, 0x5EED_0002];
 /// The `t` offsets, in seconds, of the two halves (for models whose randomness depends on `t`).
@@ -322,7 +323,13 @@ mod tests {
         let k = RefKey::new(ModelKind::Ideal, 1, 1000, 2500).unwrap();
         assert_eq!((k.photons, k.calls_per_half()), (4000, 2));
         let name = k.file_name();
-        for part in ["v1", "ideal", "scale1", "call1000", "n4000"] {
+        for part in [
+            &*format!("v{FORMAT_VERSION}"),
+            "ideal",
+            "scale1",
+            "call1000",
+            "n4000",
+        ] {
             assert!(name.contains(part), "{name}");
         }
         assert!(RefKey::new(ModelKind::Ideal, 1, 0, 10).is_err());

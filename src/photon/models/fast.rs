@@ -6,8 +6,8 @@
 //! Its step-by-step implementation stays the reference.
 //!
 //! **What is the same.** Photon `i` draws exactly the ideal model's random numbers: the same
-//! per-photon xoshiro256++ stream, the same unit-sphere directions (the azimuth's sine and
-//! cosine from [`sin_cos_turns`], within 1e-15 of libm's) and the same emission phase, in f64.
+//! per-photon xoshiro256++ stream, the same unit-sphere directions and the same emission
+//! phase, in f64.
 //!
 //! **What is solved.** Between two landings a photon moves by the same step `s` from a point
 //! `p` in the air, so the march's landing is the first whole `k ≥ 1` with `p + k·s` solid. The
@@ -45,14 +45,10 @@ impl FastModel {
         FastModel(PhotonRng::new(seed, index))
     }
 
-    /// The ideal model's unit vector ([`PhotonRng::sphere`]) from the same two numbers, with
-    /// [`sin_cos_turns`] for the azimuth instead of libm's `sin` and `cos` of 2πu.
+    /// The ideal model's unit vector ([`PhotonRng::sphere`]).
     #[inline]
     pub fn sphere(&mut self) -> Vec3 {
-        let z = self.0.signed();
-        let (s, c) = sin_cos_turns(self.0.unit());
-        let r = (1.0 - z * z).max(0.0).sqrt();
-        [r * c, r * s, z]
+        self.0.sphere()
     }
 
     /// The next step: the ideal model's unit vector, rounded to f32.
@@ -86,53 +82,6 @@ impl Model for FastModel {
         let u = self.0.unit();
         (d.map(|v| v * u), d)
     }
-}
-
-/// `(sin 2πu, cos 2πu)` for u in [0, 1], without libm: the quarter turn nearest `4u` is taken
-/// out exactly (4u is exact), and the rest, within ±π/4, goes through Taylor polynomials to
-/// degree 15 and 16, whose truncation error is under 1e-16. Within 1e-15 of libm's `sin`
-/// and `cos` of `2π·u` (whose argument is itself rounded, by up to 4e-16), and a few times
-/// faster, with no branch on the quadrant.
-#[inline]
-pub fn sin_cos_turns(u: f64) -> (f64, f64) {
-    let q4 = 4.0 * u;
-    let q = (q4 + 0.5) as i64; // round half up; an integer conversion, not a libm call
-    let x = (q4 - q as f64) * std::f64::consts::FRAC_PI_2;
-    // Estrin's scheme: the same Taylor terms, summed in a tree rather than one after another,
-    // so the sum takes a few multiplies of latency rather than nine.
-    let x2 = x * x;
-    let x4 = x2 * x2;
-    let x8 = x4 * x4;
-    const S: [f64; 8] = [
-        1.0,
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362880.0,
-        -1.0 / 39916800.0,
-        1.0 / 6227020800.0,
-        -1.0 / 1307674368000.0,
-    ];
-    const C: [f64; 9] = [
-        1.0,
-        -0.5,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40320.0,
-        -1.0 / 3628800.0,
-        1.0 / 479001600.0,
-        -1.0 / 87178291200.0,
-        1.0 / 20922789888000.0,
-    ];
-    let pair = |k: &[f64]| k[0] + k[1] * x2;
-    let s =
-        x * ((pair(&S[0..2]) + pair(&S[2..4]) * x4) + (pair(&S[4..6]) + pair(&S[6..8]) * x4) * x8);
-    let c = (pair(&C[0..2]) + pair(&C[2..4]) * x4)
-        + (pair(&C[4..6]) + pair(&C[6..8]) * x4) * x8
-        + C[8] * (x8 * x8);
-    let (a, b) = if q & 1 == 1 { (c, s) } else { (s, c) };
-    let sign = |bit: i64| if bit & 2 == 0 { 1.0 } else { -1.0 };
-    (a * sign(q), b * sign(q + 1))
 }
 
 /// What a range of photons did.
@@ -285,18 +234,6 @@ mod tests {
     use super::*;
     use crate::photon::march::fly as march_fly;
     use crate::photon::models::ideal::IdealModel;
-
-    #[test]
-    fn sin_cos_turns_is_libm_within_1e_15() {
-        let mut r = PhotonRng::new(0, 9);
-        for k in 0..200_000 {
-            let u = if k < 5 { k as f64 / 4.0 } else { r.unit() };
-            let (s, c) = sin_cos_turns(u);
-            let phi = std::f64::consts::TAU * u;
-            assert!((s - phi.sin()).abs() < 1e-15, "{u}: {s} {}", phi.sin());
-            assert!((c - phi.cos()).abs() < 1e-15, "{u}: {c} {}", phi.cos());
-        }
-    }
 
     #[test]
     fn same_random_numbers_as_ideal() {

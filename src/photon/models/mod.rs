@@ -140,13 +140,27 @@ impl PhotonRng {
         self.unit() * 2.0 - 1.0
     }
 
-    /// A uniformly random unit vector.
+    /// A uniformly random unit vector, by Marsaglia's method: a point uniform in the unit disc
+    /// (two numbers in [-1, 1), tried again when outside it: 21% of the time) lifted onto the
+    /// sphere as `(2x√(1-s), 2y√(1-s), 1-2s)` with `s = x² + y²`. No sine or cosine, so it is
+    /// about twice as fast as the azimuth-and-height form. The retry is capped at 64 draws
+    /// (a chance of 0.21⁶⁴ ≈ 10⁻⁴³), after which the last draw is pulled onto the disc's rim.
     #[inline]
     pub fn sphere(&mut self) -> Vec3 {
-        let z = self.signed();
-        let phi = std::f64::consts::TAU * self.unit();
-        let r = (1.0 - z * z).max(0.0).sqrt();
-        [r * phi.cos(), r * phi.sin(), z]
+        let (mut x, mut y, mut s) = (0.0, 0.0, 1.0);
+        for _ in 0..64 {
+            (x, y) = (self.signed(), self.signed());
+            s = x * x + y * y;
+            if s < 1.0 {
+                break;
+            }
+        }
+        if s >= 1.0 {
+            let r = s.sqrt();
+            (x, y, s) = (x / r, y / r, 1.0);
+        }
+        let k = 2.0 * (1.0 - s).sqrt();
+        [x * k, y * k, 1.0 - 2.0 * s]
     }
 }
 
@@ -195,5 +209,18 @@ mod tests {
         }
         assert!((s / n as f64 - 0.5).abs() < 0.005);
         assert!((zs / n as f64).abs() < 0.005);
+        // Uniform on the sphere: its height is uniform in [-1, 1] (Archimedes), and so is its
+        // azimuth in (-π, π], independently: 10 x 8 bins of 1/80 each, within 5 s.e.
+        let mut bins = [0u32; 80];
+        for _ in 0..n {
+            let v = r.sphere();
+            let h = (((v[2] + 1.0) * 5.0) as usize).min(9);
+            let a = (((v[1].atan2(v[0]) / std::f64::consts::PI + 1.0) * 4.0) as usize).min(7);
+            bins[h * 8 + a] += 1;
+        }
+        let (e, se) = (n as f64 / 80.0, (n as f64 / 80.0).sqrt());
+        for (k, &b) in bins.iter().enumerate() {
+            assert!((b as f64 - e).abs() < 5.0 * se, "bin {k}: {b} against {e}");
+        }
     }
 }
