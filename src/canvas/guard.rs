@@ -218,7 +218,7 @@ pub(crate) fn make_safe<'a>(
             }
             let inv = ts.invert()?;
             let local = clipped.transform(inv)?;
-            let outline = local.stroke(s, PathStroker::compute_resolution_scale(&ts))?;
+            let outline = local.stroke(s, stroke_resolution(&local, s, ts))?;
             let subs = to_device(&outline, ts)?;
             let clipped = clip_fill(&subs, w, h)?;
             paint.shader.transform(ts);
@@ -289,6 +289,35 @@ fn stroke_reach(s: &Stroke, ts: Transform) -> f64 {
         r.min(MAX_REACH)
     }
 }
+
+/// The resolution scale for stroking `local` under `ts`: tiny-skia's own (the transform's
+/// largest stretch), capped where the stroker's tolerance, `1 / (4 res)` in the path's
+/// coordinates, would fall below the f32 spacing of the outline's coordinates.
+///
+/// The outline's points are f32 of magnitude up to `m` (the path's largest coordinate plus
+/// the stroke's reach), so each one is stored `ulp(m) / 2` off anyway; the cap sets the
+/// tolerance to `m * 2^-23`, between one and two `ulp(m)`. A finer tolerance cannot be met,
+/// only chased: tiny-skia then splits each curve until its recursion limits, and the fuzzer's
+/// arc under a skew of 1e6 gave 6.5 million outline segments (1.7 s, test profile) where the
+/// cap gives about 100 (`tests::a_stroke_under_a_huge_stretch_stays_small`). Measured on
+/// that path: 4 times finer than the cap gives 20 times the segments, 16 times finer 1600.
+fn stroke_resolution(local: &Path, s: &Stroke, ts: Transform) -> f32 {
+    let b = local.bounds();
+    let joins = s.miter_limit.max(std::f32::consts::SQRT_2);
+    let m = [b.left(), b.top(), b.right(), b.bottom()]
+        .iter()
+        .fold(0.0f32, |acc, v| acc.max(v.abs()))
+        + s.width * 0.5 * joins;
+    let cap = F32_TOLERANCE_CAP / m.max(f32::MIN_POSITIVE);
+    // A reach past f32 (an absurd miter limit) makes the cap 0: any positive tolerance does.
+    PathStroker::compute_resolution_scale(&ts)
+        .min(cap)
+        .max(1e-30)
+}
+
+/// `2^21`: the resolution scale whose stroker tolerance `1 / (4 res)` is `2^-23` (f32's
+/// relative spacing) on coordinates of magnitude 1.
+const F32_TOLERANCE_CAP: f32 = 2_097_152.0;
 
 /// tiny-skia's rule for a hairline stroke (`treat_as_hairline`, private there): the coverage
 /// for a stroke thinner than a device pixel, `None` for a wide one.
@@ -723,6 +752,54 @@ mod tests {
         x.fill();
         let mut y = Context::with_size(64, 48);
         y.fill_rect(0.0, 0.0, 32.0, 48.0);
+        assert_eq!(data(&x), data(&y));
+    }
+
+    /// What the guard hands tiny-skia for `x`'s current path stroked with its current state,
+    /// as `Context::stroke` calls it.
+    fn safe_stroke_len(x: &Context) -> usize {
+        let ts = x.state.transform.to_skia();
+        let device = x.path.builder.clone().finish().unwrap();
+        let local = device.transform(ts.invert().unwrap()).unwrap();
+        let stroke = x.state.to_stroke();
+        let mut paint = tiny_skia::Paint::default();
+        let shape = super::Shape::Stroke(&stroke);
+        super::make_safe(&local, &shape, ts, &mut paint, 64, 48).map_or(0, |s| s.path().len())
+    }
+
+    #[test]
+    fn a_stroke_under_a_huge_stretch_stays_small() {
+        // The fuzzer's slow input, reduced: arcs stroked under skews of 1e6 to 3.3e16. Before
+        // the cap on the stroker's resolution, the outline had millions of segments (6.5M for
+        // the first, 1.7 s); the outline here is what the guard passes on to be filled.
+        for (skew, (cx, cy, r)) in [
+            (1e6, (30.0, 0.0, 10.0)),
+            (1e8, (30.0, 0.0, 10.0)),
+            (1e13, (30.0, 0.0, 10.0)),
+            (3.3e16, (0.0, 0.0, 1.0)),
+        ] {
+            let mut x = Context::with_size(64, 48);
+            x.transform(1.0, 0.0, skew, 1.0, 0.0, 0.0);
+            x.arc(cx, cy, r, 0.0, 6.3, false);
+            let n = safe_stroke_len(&x);
+            assert!(n < 5_000, "skew {skew}: {n} segments");
+        }
+        // Where the cap applies and something shows, the pixels are exact: under scale(1e6, 1)
+        // a circle of radius 20 shows its top and bottom as two bands 2 px high.
+        let mut x = Context::with_size(64, 48);
+        x.transform(1e6, 0.0, 0.0, 1.0, 0.0, 0.0);
+        x.set_line_width(2.0);
+        x.arc(30e-6, 24.0, 20.0, 0.0, 6.3, false);
+        let ts = x.state.transform.to_skia();
+        let local = x.path.builder.clone().finish().unwrap();
+        let local = local.transform(ts.invert().unwrap()).unwrap();
+        let capped = super::stroke_resolution(&local, &x.state.to_stroke(), ts);
+        assert!(capped < 1e5, "the cap applies: {capped}");
+        assert!(safe_stroke_len(&x) < 1_000);
+        x.stroke();
+        let mut y = Context::with_size(64, 48);
+        y.fill_rect(0.0, 3.0, 64.0, 2.0);
+        y.fill_rect(0.0, 43.0, 64.0, 2.0);
         assert_eq!(data(&x), data(&y));
     }
 
