@@ -80,27 +80,70 @@ pub struct FrameReport {
 
 /// Counts errors so a dweet that fails every frame does not flood the log.
 ///
-/// [`record`](ErrorLog::record) returns the line to print: the first occurrence of a message,
-/// then one line at each power of ten of repeats (`(repeated 10 times)`, 100, ...).
+/// Messages are grouped by their *form*: the text with every run of digits (and the `.`, `e`
+/// or sign inside a number) replaced by `#`, and a trailing panic location (` at file:line`)
+/// kept as it is. So `t=0.05 too big` and `t=0.0666 too big` from one `panic!` are one form,
+/// while the same text panicking at two lines is two. [`record`](ErrorLog::record) returns the
+/// line to print: the first message of each form, then one line at each power of ten of its
+/// count (10, 100, ...), which names the count and says when the numbers varied (the line then
+/// shows the latest message). At most [`MAX_FORMS`] forms are kept; messages of further new
+/// forms are counted together and said at 1, 10, 100, ... of them.
+///
+/// A form seen again after other errors is still a repeat: a dweet that alternates between
+/// two panics prints each once, then their counts.
 #[derive(Debug, Default, Clone)]
 pub struct ErrorLog {
-    last: Option<String>,
-    repeats: u64,
+    forms: std::collections::HashMap<String, Form>,
+    others: u64,
     total: u64,
+}
+
+/// The most distinct message forms [`ErrorLog`] keeps apart.
+pub const MAX_FORMS: usize = 1024;
+
+#[derive(Debug, Clone)]
+struct Form {
+    count: u64,
+    first: String,
+    varied: bool,
 }
 
 impl ErrorLog {
     /// Records one error; returns what to print, if anything.
     pub fn record(&mut self, msg: &str) -> Option<String> {
         self.total += 1;
-        if self.last.as_deref() == Some(msg) {
-            self.repeats += 1;
-            let r = self.repeats + 1;
-            return (r >= 10 && r.is_power_of_ten()).then(|| format!("{msg} (repeated {r} times)"));
+        let key = form_of(msg);
+        if let Some(f) = self.forms.get_mut(&key) {
+            f.count += 1;
+            f.varied |= f.first != msg;
+            let r = f.count;
+            return (r >= 10 && one_or_power_of_ten(r)).then(|| {
+                if f.varied {
+                    format!("{msg} (repeated {r} times with varying numbers; the latest shown)")
+                } else {
+                    format!("{msg} (repeated {r} times)")
+                }
+            });
         }
-        self.last = Some(msg.to_string());
-        self.repeats = 0;
-        Some(msg.to_string())
+        if self.forms.len() < MAX_FORMS {
+            let first = msg.to_string();
+            self.forms.insert(
+                key,
+                Form {
+                    count: 1,
+                    first: first.clone(),
+                    varied: false,
+                },
+            );
+            return Some(first);
+        }
+        self.others += 1;
+        let n = self.others;
+        one_or_power_of_ten(n).then(|| {
+            format!(
+                "{msg} ({n} errors of new kinds past the first {MAX_FORMS} kinds; not all shown)"
+            )
+        })
     }
 
     /// Errors recorded so far.
@@ -109,17 +152,62 @@ impl ErrorLog {
     }
 }
 
-trait PowerOfTen {
-    fn is_power_of_ten(self) -> bool;
-}
-impl PowerOfTen for u64 {
-    fn is_power_of_ten(self) -> bool {
-        let mut v = self;
-        while v >= 10 && v % 10 == 0 {
-            v /= 10;
-        }
-        v == 1
+/// True for 1, 10, 100, ...
+pub fn one_or_power_of_ten(mut v: u64) -> bool {
+    while v >= 10 && v % 10 == 0 {
+        v /= 10;
     }
+    v == 1
+}
+
+/// A message's form for [`ErrorLog`]: numbers as `#`, a trailing ` at file:line` kept.
+pub fn form_of(msg: &str) -> String {
+    let (text, at) = match msg.rsplit_once(" at ") {
+        Some((text, at))
+            if at.rsplit_once(':').is_some_and(|(file, line)| {
+                !file.is_empty()
+                    && !file.contains(' ')
+                    && !line.is_empty()
+                    && line.bytes().all(|b| b.is_ascii_digit())
+            }) =>
+        {
+            (text, Some(at))
+        }
+        _ => (msg, None),
+    };
+    let mut out = String::with_capacity(msg.len());
+    let mut chars = text.chars().peekable();
+    let mut prev: Option<char> = None;
+    while let Some(c) = chars.next() {
+        // A number: digits, with a point, an exponent and signs inside it; a sign or point
+        // just before the digits belongs to it.
+        let starts = c.is_ascii_digit()
+            || (matches!(c, '-' | '+' | '.')
+                && chars.peek().is_some_and(|d| d.is_ascii_digit())
+                && !prev.is_some_and(|p| p.is_ascii_alphanumeric()));
+        if starts {
+            let mut last = c;
+            while let Some(&d) = chars.peek() {
+                let exp_sign = matches!(d, '-' | '+') && matches!(last, 'e' | 'E');
+                if d.is_ascii_digit() || d == '.' || matches!(d, 'e' | 'E') || exp_sign {
+                    last = d;
+                    chars.next();
+                } else {
+                    break;
+                }
+            }
+            out.push('#');
+            prev = Some('#');
+        } else {
+            out.push(c);
+            prev = Some(c);
+        }
+    }
+    if let Some(at) = at {
+        out.push_str(" at ");
+        out.push_str(at);
+    }
+    out
 }
 
 /// A dweet, its canvas and its clock: the state of one running dweet.
@@ -263,6 +351,55 @@ mod tests {
         );
         assert_eq!(log.record("other").as_deref(), Some("other"));
         assert_eq!(log.total(), 1001);
+    }
+
+    #[test]
+    fn messages_that_differ_only_in_numbers_are_one_kind() {
+        let mut log = ErrorLog::default();
+        let printed: Vec<_> = (0..2000u64)
+            .filter_map(|n| {
+                let t = crate::clock::t_of(n);
+                log.record(&format!("frame {n}: t={t} bad, -{n}e-3 at src/d.rs:7"))
+            })
+            .collect();
+        assert_eq!(printed.len(), 4, "{printed:#?}");
+        assert_eq!(printed[0], "frame 0: t=0 bad, -0e-3 at src/d.rs:7");
+        let t = crate::clock::t_of(999);
+        assert_eq!(
+            printed[3],
+            format!(
+                "frame 999: t={t} bad, -999e-3 at src/d.rs:7 \
+                 (repeated 1000 times with varying numbers; the latest shown)"
+            )
+        );
+        // Another panic site, or other words, is another kind.
+        assert!(log
+            .record("frame 5: t=1 bad, -1e-3 at src/d.rs:8")
+            .is_some());
+        assert!(log
+            .record("frame 5: t=1 worse, -1e-3 at src/d.rs:7")
+            .is_some());
+        // Alternating kinds are each counted, not printed each time.
+        let mut log = ErrorLog::default();
+        let n = (0..1000)
+            .filter_map(|i| log.record(if i % 2 == 0 { "a" } else { "b" }))
+            .count();
+        assert_eq!(n, 2 * 3, "each once, then at 10 and 100");
+        assert_eq!(form_of("x=1.5e+30, y=-2 at a.rs:12"), "x=#, y=# at a.rs:12");
+        assert_eq!(form_of("v2 at 3"), "v# at #");
+    }
+
+    #[test]
+    fn new_kinds_past_the_cap_are_counted_together() {
+        let mut log = ErrorLog::default();
+        let words = |i: usize| format!("kind {}", char::from_u32(0x4e00 + i as u32).unwrap());
+        let printed = (0..MAX_FORMS + 100)
+            .filter_map(|i| log.record(&words(i)))
+            .collect::<Vec<_>>();
+        assert_eq!(printed.len(), MAX_FORMS + 3); // then 1, 10, 100 of the others
+        assert!(printed[MAX_FORMS]
+            .ends_with("(1 errors of new kinds past the first 1024 kinds; not all shown)"));
+        assert_eq!(log.total(), MAX_FORMS as u64 + 100);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! A dweet that panics in its first frame, on one frame, or on every frame: the runner keeps
-//! going, capture reports each distinct message once and counts repeats, and 100k panicking
-//! frames leak nothing.
+//! going, capture reports each kind of message once and counts repeats (a message whose
+//! numbers change every frame is one kind), and 100k panicking frames leak nothing.
 
 use dweet::runner::ErrorLog;
 use dweet::{Context, Runner};
@@ -64,9 +64,13 @@ fn a_hundred_thousand_panicking_frames_leak_nothing() {
 #[ignore]
 fn child_capture_of_a_panicking_dweet() {
     let mode = std::env::var("DWEET_PANIC_MODE").unwrap_or_default();
-    let mut r = Runner::new(Box::new(move |_t: f64, x: &mut Context| {
-        if mode == "every" || x.frame() == 1 {
-            panic!("boom");
+    let mut r = Runner::new(Box::new(move |t: f64, x: &mut Context| {
+        match mode.as_str() {
+            "every" => panic!("boom"),
+            // A message that changes every frame: the frame number and t in it.
+            "varying" => panic!("boom in frame {} at t={t}", x.frame()),
+            _ if x.frame() == 1 => panic!("boom"),
+            _ => {}
         }
     }));
     let dir = std::env::temp_dir().join(format!("dweet-panics-{}", std::process::id()));
@@ -77,7 +81,7 @@ fn child_capture_of_a_panicking_dweet() {
 
 #[test]
 fn capture_counts_repeats() {
-    for (mode, lines) in [("every", 4), ("first", 1)] {
+    for (mode, lines) in [("every", 4), ("varying", 4), ("first", 1)] {
         let o = Command::new(std::env::current_exe().unwrap())
             .args([
                 "--exact",
@@ -91,7 +95,16 @@ fn capture_counts_repeats() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{err}");
         let reports: Vec<&str> = err.lines().filter(|l| l.contains("boom")).collect();
-        // 2000 panics: the message once, then at 10, 100 and 1000 repeats.
+        // 2000 panics: the message once, then at 10, 100 and 1000 repeats, whether or not
+        // its numbers change each frame (they are one kind; the count line says so).
         assert_eq!(reports.len(), lines, "{mode}: {reports:#?}");
+        if mode == "varying" {
+            assert!(reports[0].contains("boom in frame 1 at t=0 at "), "{reports:#?}");
+            assert!(
+                reports[3].contains("boom in frame 1000 at t=16.65")
+                    && reports[3].contains("(repeated 1000 times with varying numbers"),
+                "{reports:#?}"
+            );
+        }
     }
 }
