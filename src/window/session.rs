@@ -20,7 +20,7 @@
 use super::keys::Action;
 use super::pacing::{Meter, Pacer, FRAME_PERIOD};
 use super::title::{format_title, TitleInfo};
-use crate::runner::{FrameReport, Runner};
+use crate::runner::{one_or_power_of_ten, FrameReport, Runner};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -57,6 +57,7 @@ pub struct Session {
     quit: bool,
     frames: Option<u64>,
     in_u: Duration,
+    error_lines: u64,
 }
 
 /// What [`Session::frame`] did.
@@ -94,6 +95,7 @@ impl Session {
             quit: false,
             frames,
             in_u: Duration::ZERO,
+            error_lines: 0,
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -231,6 +233,7 @@ impl Session {
             Some(e) => {
                 if let Some(line) = self.runner.errors.record(e) {
                     eprintln!("dweet: {} frame {}: {line}", self.name, r.n);
+                    self.error_lines += 1;
                 }
                 self.error = Some(e.clone());
             }
@@ -338,19 +341,20 @@ impl Session {
         })
     }
 
+    /// Lines printed to stderr about panics in `u` (see [`crate::runner::ErrorLog`]).
+    pub fn error_lines(&self) -> u64 {
+        self.error_lines
+    }
+
     /// The directory screenshots go to.
     pub fn out_dir(&self) -> &Path {
         &self.out_dir
     }
 }
 
-/// True for 1, 10, 100, ...: when to say again that keys are being dropped.
-fn one_or_power_of_ten(mut v: u64) -> bool {
-    while v >= 10 && v % 10 == 0 {
-        v /= 10;
-    }
-    v == 1
-}
+#[cfg(test)]
+#[path = "session_panics.rs"]
+mod panic_tests;
 
 #[cfg(test)]
 mod tests {
