@@ -46,8 +46,11 @@ struct View {
     /// Dropped before `window`, which it draws into.
     surface: Surface<OwnedDisplayHandle, Rc<Window>>,
     window: Rc<Window>,
-    /// The surface's size; `None` while the window has no area (minimised).
+    /// The surface's size ([`present::buffer_size`]); `None` while the window has no area
+    /// (minimised).
     size: Option<(NonZeroU32, NonZeroU32)>,
+    /// Draws frames, keeping its frame pixmap between them.
+    presenter: present::Presenter,
 }
 
 impl App {
@@ -93,6 +96,7 @@ impl App {
             surface,
             window,
             size: None,
+            presenter: present::Presenter::new(),
         };
         view.resize(view.window.inner_size())?;
         Ok(view)
@@ -172,16 +176,17 @@ impl App {
 }
 
 impl View {
-    /// Follows a new window size; a zero side hides the canvas until the next resize.
+    /// Follows a new window size; a zero side hides the canvas until the next resize, and a
+    /// huge window gets a buffer capped in size ([`present::buffer_size`]).
     fn resize(&mut self, size: PhysicalSize<u32>) -> Result<()> {
-        self.size = match (NonZeroU32::new(size.width), NonZeroU32::new(size.height)) {
-            (Some(w), Some(h)) => {
+        self.size = match present::buffer_size(size.width, size.height) {
+            Some((w, h)) => {
                 self.surface
                     .resize(w, h)
                     .map_err(|e| anyhow!("cannot resize the window's buffer to {w}x{h}: {e}"))?;
                 Some((w, h))
             }
-            _ => None,
+            None => None,
         };
         Ok(())
     }
@@ -198,7 +203,7 @@ impl View {
         if buffer.len() != w.get() as usize * h.get() as usize {
             return Ok(()); // a resize is on its way; draw at the new size
         }
-        present::draw(x, &mut buffer, w.get(), h.get());
+        self.presenter.draw(x, &mut buffer, w.get(), h.get());
         self.window.pre_present_notify();
         buffer
             .present()

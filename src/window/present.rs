@@ -9,33 +9,103 @@
 //! 5.5 ms instead of 40 ms a frame at 1920x1080, the difference between 60 Hz and 25 Hz. It is a named
 //! choice for speed that gives the same pixels (tested: identical on a white background, at
 //! most 1 level apart on a coloured one, from rounding). Scaled frames take the faithful path:
-//! a hand-written bilinear scaler was tried and was no faster than tiny-skia's.
+//! a hand-written bilinear scaler was tried and was no faster than tiny-skia's. They render
+//! into a frame pixmap the [`Presenter`] keeps between frames
+//! ([`crate::display::render_frame_into`]), instead of allocating (and page-faulting in) a new
+//! one each frame: 8 MB a frame at 1920x1080.
+//!
+//! The window's buffer is sized by [`buffer_size`]: the window's size, or nothing when a side
+//! is 0 (minimised), and at most [`MAX_BUFFER_PIXELS`] (an 8K screen's), so a window of
+//! 30000x30000 (X11 allows up to 32767 a side) does not ask for a 3.6 GB buffer and as much
+//! again for the frame. A window past that gets a buffer of the window's aspect scaled down to
+//! the cap; softbuffer shows a buffer smaller than the window in its top-left corner, so the
+//! letterboxed view is drawn there and the rest of the window is left undrawn.
 
 use crate::canvas::Context;
-use crate::display::{blit_letterboxed, letterbox, render_frame};
+use crate::display::{blit_letterboxed, letterbox, render_frame_into};
+use std::num::NonZeroU32;
+use tiny_skia::Pixmap;
 
 const WHITE: u32 = 0x00FF_FFFF;
 
-/// Draws the 16:9 view of `x` letterboxed over white into a `w` x `h` buffer of `0x00RRGGBB`
-/// pixels (`buf.len()` must be `w*h`; nothing is drawn otherwise, or when `w` or `h` is 0).
-pub fn draw(x: &Context, buf: &mut [u32], w: u32, h: u32) {
-    if buf.len() != w as usize * h as usize {
-        return;
+/// The most pixels in the window's buffer: an 8K screen's, 7680x4320 (133 MB of `u32`).
+pub const MAX_BUFFER_PIXELS: u64 = 7680 * 4320;
+
+/// The buffer size for a window of `w` x `h` physical pixels: `None` when a side is 0 (winit
+/// reports 0x0 for a minimised window on some platforms; softbuffer cannot have a 0 side).
+/// Past [`MAX_BUFFER_PIXELS`], both sides are scaled down by the same factor (rounded down,
+/// at least 1), so the buffer keeps the window's aspect and holds at most that many pixels.
+pub fn buffer_size(w: u32, h: u32) -> Option<(NonZeroU32, NonZeroU32)> {
+    let (nw, nh) = (NonZeroU32::new(w)?, NonZeroU32::new(h)?);
+    let area = w as u64 * h as u64;
+    if area <= MAX_BUFFER_PIXELS {
+        return Some((nw, nh));
     }
-    let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
-        return;
-    };
-    match x.pixmap() {
-        Some(src) if src.width() == fw && x.style().filters.is_empty() => {
-            buf.fill(WHITE);
-            draw_unscaled(x, src, buf, w as usize, (ox as usize, oy as usize), fh);
+    let k = (MAX_BUFFER_PIXELS as f64 / area as f64).sqrt();
+    let side = |v: u32| ((v as f64 * k).floor() as u32).clamp(1, v);
+    let (mut bw, mut bh) = (side(w), side(h));
+    // A side rounded up to 1 (a window thousands of times wider than high) leaves the other
+    // side to hold the cap alone.
+    if bw as u64 * bh as u64 > MAX_BUFFER_PIXELS {
+        if bh == 1 {
+            bw = MAX_BUFFER_PIXELS as u32;
+        } else {
+            bh = MAX_BUFFER_PIXELS as u32;
         }
-        _ => {
-            if let Some(frame) = render_frame(x, fw, fh) {
-                blit_letterboxed(&frame, buf, w, h, (ox, oy));
+    }
+    Some((NonZeroU32::new(bw)?, NonZeroU32::new(bh)?))
+}
+
+/// Draws frames into the window's buffer, keeping the frame pixmap of the scaled path from
+/// one frame to the next (reallocated only when the letterboxed frame's size changes).
+#[derive(Debug, Default)]
+pub struct Presenter {
+    frame: Option<Pixmap>,
+}
+
+impl Presenter {
+    /// A presenter with no frame buffer yet.
+    pub fn new() -> Self {
+        Presenter::default()
+    }
+
+    /// Draws the 16:9 view of `x` letterboxed over white into a `w` x `h` buffer of
+    /// `0x00RRGGBB` pixels (`buf.len()` must be `w*h`; nothing is drawn otherwise, or when `w`
+    /// or `h` is 0). The same pixels as [`draw`], which allocates a frame each call.
+    pub fn draw(&mut self, x: &Context, buf: &mut [u32], w: u32, h: u32) {
+        if buf.len() != w as usize * h as usize {
+            return;
+        }
+        let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
+            return;
+        };
+        match x.pixmap() {
+            Some(src) if src.width() == fw && x.style().filters.is_empty() => {
+                buf.fill(WHITE);
+                draw_unscaled(x, src, buf, w as usize, (ox as usize, oy as usize), fh);
+            }
+            _ => {
+                let fits = |p: &Pixmap| (p.width(), p.height()) == (fw, fh);
+                if !self.frame.as_ref().is_some_and(fits) {
+                    self.frame = Pixmap::new(fw, fh);
+                }
+                if let Some(frame) = &mut self.frame {
+                    render_frame_into(x, frame);
+                    blit_letterboxed(frame, buf, w, h, (ox, oy));
+                }
             }
         }
     }
+
+    /// The size of the kept frame pixmap, if there is one.
+    pub fn frame_size(&self) -> Option<(u32, u32)> {
+        self.frame.as_ref().map(|p| (p.width(), p.height()))
+    }
+}
+
+/// [`Presenter::draw`] with a fresh presenter: one frame, its pixmap allocated and dropped.
+pub fn draw(x: &Context, buf: &mut [u32], w: u32, h: u32) {
+    Presenter::new().draw(x, buf, w, h);
 }
 
 /// `v / 255`, rounded, for `v` up to 255 * 255.
@@ -76,6 +146,7 @@ fn draw_unscaled(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::display::render_frame;
 
     /// The faithful path, for comparison.
     fn faithful(x: &Context, w: u32, h: u32) -> Vec<u32> {
@@ -172,6 +243,83 @@ mod tests {
         draw(&f, &mut fast, 96, 54);
         assert_eq!(fast, faithful(&f, 96, 54));
         assert_eq!(fast[96 * 20 + 50], 0, "inverted white is black");
+    }
+
+    #[test]
+    fn a_kept_frame_gives_the_pixels_of_a_fresh_one() {
+        // One presenter through canvases and sizes, some revisited, some scaled (the kept
+        // pixmap) and some not: each frame equals the allocating faithful path's.
+        let mut p = Presenter::new();
+        let sizes = [
+            (960, 540),
+            (800, 300),
+            (960, 540),
+            (1920, 1080),
+            (3, 2),
+            (960, 540),
+        ];
+        for (name, x) in canvases() {
+            for (w, h) in sizes {
+                let mut kept = vec![0; (w * h) as usize];
+                p.draw(&x, &mut kept, w, h);
+                let mut fresh = vec![0; (w * h) as usize];
+                draw(&x, &mut fresh, w, h);
+                assert_eq!(kept, fresh, "{name} at {w}x{h}");
+                let d = max_diff(&kept, &faithful(&x, w, h));
+                assert!(d <= 1, "{name} at {w}x{h}: differs by {d}");
+            }
+        }
+        // The kept frame follows the letterboxed size; a 0 side keeps it as it was.
+        let x = Context::new();
+        let mut buf = vec![0; 800 * 300];
+        p.draw(&x, &mut buf, 800, 300);
+        assert_eq!(p.frame_size(), Some((533, 300)));
+        p.draw(&x, &mut [], 0, 300);
+        assert_eq!(p.frame_size(), Some((533, 300)));
+    }
+
+    #[test]
+    fn buffer_sizes_are_capped_and_zero_means_hidden() {
+        let size = |w, h| buffer_size(w, h).map(|(a, b)| (a.get(), b.get()));
+        assert_eq!(size(0, 0), None);
+        assert_eq!(size(0, 540), None);
+        assert_eq!(size(960, 0), None);
+        for (w, h) in [
+            (1, 1),
+            (960, 540),
+            (4000, 3000),
+            (7680, 4320),
+            (32767, 1000),
+        ] {
+            assert_eq!(size(w, h), Some((w, h)), "under the cap: as the window");
+        }
+        let cap = MAX_BUFFER_PIXELS;
+        for (w, h) in [
+            (30000, 30000),
+            (32767, 32767),
+            (7681, 4320),
+            (32767, 2000),
+            (u32::MAX, 1),
+            (1, u32::MAX),
+            (u32::MAX, 3),
+            (u32::MAX, u32::MAX),
+        ] {
+            let (bw, bh) = size(w, h).unwrap();
+            let area = bw as u64 * bh as u64;
+            assert!(area <= cap && bw <= w && bh <= h, "{w}x{h} -> {bw}x{bh}");
+            assert!(
+                area as f64 >= 0.99 * cap as f64,
+                "{w}x{h} -> {bw}x{bh}: uses the cap"
+            );
+            if bw > 1 && bh > 1 {
+                let (a, b) = (w as f64 / h as f64, bw as f64 / bh as f64);
+                assert!(
+                    (a / b - 1.0).abs() < 0.01,
+                    "{w}x{h} -> {bw}x{bh}: aspect kept"
+                );
+            }
+        }
+        assert_eq!(size(30000, 30000), Some((5760, 5760)));
     }
 
     #[test]
