@@ -99,7 +99,10 @@ fn capture_counts_repeats() {
         // its numbers change each frame (they are one kind; the count line says so).
         assert_eq!(reports.len(), lines, "{mode}: {reports:#?}");
         if mode == "varying" {
-            assert!(reports[0].contains("boom in frame 1 at t=0 at "), "{reports:#?}");
+            assert!(
+                reports[0].contains("boom in frame 1 at t=0 at "),
+                "{reports:#?}"
+            );
             assert!(
                 reports[3].contains("boom in frame 1000 at t=16.65")
                     && reports[3].contains("(repeated 1000 times with varying numbers"),

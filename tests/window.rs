@@ -422,6 +422,18 @@ impl Live {
         }
     }
 
+    /// The process's peak resident memory (`VmHWM`), in MiB.
+    fn peak_rss_mib(&self) -> u64 {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", self.child.0.id()))
+            .expect("reading the dweet process's /proc status");
+        let kib: u64 = status
+            .lines()
+            .find_map(|l| l.strip_prefix("VmHWM:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .expect("VmHWM in /proc status");
+        kib / 1024
+    }
+
     /// Waits for the process to end; its status and stderr.
     fn exit(mut self, secs: u64) -> (ExitStatus, String) {
         let status = wait_for(secs, "dweet to exit", || self.child.0.try_wait().unwrap());
@@ -533,10 +545,24 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
     }
 
     // Tiny and huge (past the 1920x1080 screen), then back: still drawing and answering keys.
+    // At 30000x30000 (X11 allows 32767 a side) the buffer is capped at 8K's pixels
+    // (`present::buffer_size`): a step there lands, and the process never holds gigabytes
+    // (an uncapped buffer alone would be 3.6 GB).
     live.resize(1, 1);
     live.resize(4000, 3000);
+    live.resize(30000, 30000);
+    live.keys(&["Right"]);
+    wait_for(30, "the step at 30000x30000", || {
+        live.title().contains("| frame 4 | paused").then_some(())
+    });
+    let peak = live.peak_rss_mib();
+    eprintln!("peak resident memory after 30000x30000: {peak} MiB");
+    assert!(
+        peak < 1024,
+        "peak resident memory {peak} MiB at 30000x30000"
+    );
     live.resize(640, 360);
-    live.keys(&["Right", "s"]);
+    live.keys(&["s"]);
     check_screenshot(&live.saved(), &dir.0, 4);
     check_bars(
         &live.shows(&headless(4), "after the resizes"),
