@@ -25,8 +25,9 @@
 //!   parts cut away lie farther than the reach from every pixel, so their stroke, caps and
 //!   joins cannot touch the canvas, and the cut ends' caps cannot either. A thin stroke
 //!   (tiny-skia's hairline) is drawn from the clipped device path; a wide one is outlined by
-//!   tiny-skia's stroker in the dweet's coordinates (as `stroke_path` does), and the outline
-//!   is clipped as a fill. The reach is capped at [`MAX_REACH`] pixels: a miter longer than
+//!   tiny-skia's stroker in the dweet's coordinates (as `stroke_path` does, but with its
+//!   resolution scale capped at the f32 spacing of the coordinates: [`stroke_resolution`]),
+//!   and the outline is clipped as a fill. The reach is capped at [`MAX_REACH`] pixels: a miter longer than
 //!   that is cut (a named approximation on absurd miter limits).
 //!
 //! The clip computes where an edge crosses the box from the line's equation with a fused
