@@ -7,8 +7,12 @@
 //! can reach; [`HashCells`] (an Fx hash map) is the general one, used when a grid would be too
 //! large, and kept to measure the grid against. Both give the same counts (tested).
 //!
-//! Counts saturate at `u32::MAX`. (In the JavaScript, `u[k]|=z` would wrap a count past 2^31-1
-//! to negative; no cell gets near that in any run this crate makes.)
+//! Counts saturate at `u32::MAX`: a cell that reaches it stays there (and its pixel at full
+//! grey), while [`CellMap::total`], a `u64`, goes on counting every landing. In the JavaScript,
+//! `u[k]|=z` would make a count past 2^31-1 negative (ToInt32), and the pixel black. The
+//! brightest cell of the dweet's room gets about one landing in 1500 (the README has the figure),
+//! so it saturates after some 6·10^12 photons: about 2 days of the `fast` model on this machine.
+//! Tested from counts set near the limit ([`DenseGrid::set`], [`HashCells::set`]).
 
 use super::march::Cell;
 use rustc_hash::FxHashMap;
@@ -84,6 +88,16 @@ impl DenseGrid {
         } else {
             None
         }
+    }
+
+    /// Sets the count of `cell` (to restore a map, or to start a test near the limit); the
+    /// total changes by the difference.
+    pub fn set(&mut self, cell: Cell, count: u32) {
+        let old = match self.index(cell) {
+            Some(i) => std::mem::replace(&mut self.counts[i], count),
+            None => self.outside.insert(cell, count).unwrap_or(0),
+        };
+        self.total = (self.total + count as u64).saturating_sub(old as u64);
     }
 
     /// The count at a grid index from [`index`](Self::index).
@@ -165,6 +179,12 @@ impl HashCells {
     pub fn new() -> Self {
         Self::default()
     }
+
+    /// Sets the count of `cell`, as [`DenseGrid::set`].
+    pub fn set(&mut self, cell: Cell, count: u32) {
+        let old = self.counts.insert(cell, count).unwrap_or(0);
+        self.total = (self.total + count as u64).saturating_sub(old as u64);
+    }
 }
 
 impl CellMap for HashCells {
@@ -239,6 +259,37 @@ mod tests {
         assert_eq!(g.total(), 20_000);
         assert_eq!(g.get([-12, -6, -4]), h.get([-12, -6, -4]));
         assert_eq!(g.get([100, 0, 0]), 0);
+    }
+
+    #[test]
+    fn counts_saturate_and_totals_do_not() {
+        let near = u32::MAX - 2;
+        let mut g = DenseGrid::new([0; 3], [3; 3]).unwrap();
+        let mut h = HashCells::new();
+        // Inside the grid, in the grid's outside map, and in the hash map.
+        for c in [[1, 2, 3], [50, 0, 0]] {
+            g.set(c, near);
+            h.set(c, near);
+        }
+        assert_eq!((g.total(), h.total()), (2 * near as u64, 2 * near as u64));
+        for _ in 0..5 {
+            for c in [[1, 2, 3], [50, 0, 0]] {
+                g.add(c);
+                h.add(c);
+            }
+        }
+        for c in [[1, 2, 3], [50, 0, 0]] {
+            assert_eq!((g.get(c), h.get(c)), (u32::MAX, u32::MAX));
+        }
+        // Every landing is in the total, past u32 and past the saturated counts.
+        let total = 2 * near as u64 + 10;
+        assert!(total > u32::MAX as u64);
+        assert_eq!((g.total(), h.total()), (total, total));
+        assert_eq!(g.cells(), h.cells());
+        // Setting again replaces the count and moves the total by the difference.
+        g.set([1, 2, 3], 7);
+        assert_eq!(g.get([1, 2, 3]), 7);
+        assert_eq!(g.total(), total - (u32::MAX as u64 - 7));
     }
 
     #[test]

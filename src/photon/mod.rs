@@ -164,12 +164,19 @@ impl PhotonDweet {
     /// A fresh dweet with these settings.
     pub fn new(cfg: Config) -> Result<PhotonDweet> {
         let scene = Scene::scaled(cfg.scale).context("--scale")?;
+        Self::with_scene(cfg, scene)
+    }
+
+    /// A fresh dweet in another scene (e.g. [`Scene::boxed`]); `cfg.scale` is not used. Only
+    /// the dweet's own scene ([`Scene::is_dweet`]) uses the bitwise solid test and can be
+    /// JavaScript-exact.
+    pub fn with_scene(cfg: Config, scene: Scene) -> Result<PhotonDweet> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(cfg.threads)
             .build()
             .context("building the thread pool")?;
         let table = pool.install(|| {
-            if scene.scale == 1 {
+            if scene.is_dweet() {
                 camera::build(&scene, solid_js)
             } else {
                 camera::build(&scene, |p| scene.solid(p))
@@ -242,6 +249,11 @@ impl PhotonDweet {
         self.dweet.carry
     }
 
+    /// Sets the step the next photon of the `dweet` model starts with (to test stiff steps).
+    pub fn set_dweet_step(&mut self, step: Vec3) {
+        self.dweet.carry = step;
+    }
+
     /// The window title's error estimate, computed now: the relative RMSE of the image as
     /// measured by [`error::HalfSplit`] from the run itself (`None` before it has a snapshot).
     pub fn error_estimate(&self) -> Option<f64> {
@@ -273,7 +285,7 @@ impl PhotonDweet {
 
     /// The dweet model: in order, each photon starting with the step the last one ended with.
     fn trace_dweet(&mut self, n: u64) {
-        if self.scene.scale == 1 {
+        if self.scene.is_dweet() {
             self.trace_dweet_with(n, solid_js_fast)
         } else {
             let s = self.scene;
@@ -294,7 +306,14 @@ impl PhotonDweet {
                 }
                 true
             });
-            self.dweet.carry = f.step;
+            // A capped photon's step is near zero (or it is lost): carried on, it would cap
+            // every photon after it, as the JavaScript hangs. The chain restarts from the
+            // first step instead (a named departure; capped photons are counted).
+            self.dweet.carry = if f.end == march::End::StepCap {
+                models::dweet::FIRST_STEP
+            } else {
+                f.step
+            };
             self.steps += f.steps;
             self.capped += (f.end == march::End::StepCap) as u64;
             self.emitted += 1;
@@ -426,7 +445,7 @@ impl Dweet for PhotonDweet {
         let start = Instant::now();
         let before = self.emitted;
         match self.budget {
-            None if self.cfg.is_js_exact() => self.frame_js(t, x),
+            None if self.cfg.is_js_exact() && self.scene.is_dweet() => self.frame_js(t, x),
             None => {
                 self.trace(self.cfg.photons);
                 self.draw(x);
@@ -458,8 +477,16 @@ impl Dweet for PhotonDweet {
             Some(e) => format!(", err~{:.1}%", 100.0 * e),
             None => String::new(),
         };
+        let capped = match self.capped {
+            0 => String::new(),
+            n => format!(", {n} capped"),
+        };
+        let map = match self.map_note {
+            Some(_) => format!(", {}", self.map.kind()),
+            None => String::new(),
+        };
         Some(format!(
-            "{} photons, {}/s, model {}{err}",
+            "{} photons, {}/s, model {}{err}{capped}{map}",
             si(self.emitted as f64),
             si(self.rate),
             self.cfg.model
@@ -487,9 +514,11 @@ pub fn si(v: f64) -> String {
 
 /// Builds the dweet for the registry.
 pub fn build(settings: &Settings) -> Result<Box<dyn Dweet>> {
-    Ok(Box::new(PhotonDweet::new(Config::from_settings(
-        settings,
-    )?)?))
+    let d = PhotonDweet::new(Config::from_settings(settings)?)?;
+    if let Some(note) = &d.map_note {
+        eprintln!("photon: {note}");
+    }
+    Ok(Box::new(d))
 }
 
 #[cfg(test)]

@@ -122,6 +122,41 @@ impl Scene {
         })
     }
 
+    /// The largest side of a [`Scene::boxed`] room, in cells.
+    pub const MAX_BOX: u32 = 1 << 16;
+
+    /// An empty cubic room of `n` cells per side (1..=[`Scene::MAX_BOX`]), for the edge cases:
+    /// air (0, n)³, no block, the light at its centre and the eye at the middle of its front
+    /// wall, seen by the dweet's 128 × 65 camera. Not the dweet's scene, so the solid test is the
+    /// float one ([`Scene::solid`]). `None` outside that range.
+    pub fn boxed(n: u32) -> Option<Scene> {
+        if !(1..=Self::MAX_BOX).contains(&n) {
+            return None;
+        }
+        let h = n as f64 / 2.0;
+        Some(Scene {
+            scale: 1,
+            room: Aabb {
+                lo: [0.0; 3],
+                hi: [n as f64; 3],
+            },
+            // An empty box: nothing is strictly inside (0, 0).
+            block: Aabb {
+                lo: [0.0; 3],
+                hi: [0.0; 3],
+            },
+            light: [h; 3],
+            eye: [h, h, 0.5f64.min(h)],
+            width: DWEET_WIDTH,
+            rows: DWEET_ROWS,
+        })
+    }
+
+    /// True for the dweet's own scene (scale 1), the one [`solid_js`] describes.
+    pub fn is_dweet(&self) -> bool {
+        *self == Scene::dweet()
+    }
+
     /// Inside a surface: outside the room's air, or inside the block (float comparisons).
     #[inline]
     pub fn solid(&self, p: Vec3) -> bool {
@@ -266,6 +301,11 @@ mod tests {
         assert_eq!(s.light, [88.0 * 15.0, 180.0, 960.0]);
         assert!(Scene::scaled(0).is_none() && Scene::scaled(16).is_none());
         assert_eq!(Scene::scaled(1).unwrap(), Scene::dweet());
+        assert!(Scene::dweet().is_dweet() && !Scene::scaled(2).unwrap().is_dweet());
+        let b = Scene::boxed(1).unwrap();
+        assert!(!b.is_dweet() && !b.solid(b.light) && !b.solid(b.eye));
+        assert!(b.solid([0.5, 0.5, 1.0]) && b.solid([0.5, -0.01, 0.5]));
+        assert!(Scene::boxed(0).is_none() && Scene::boxed(Scene::MAX_BOX + 1).is_none());
         let (lo, hi) = Scene::dweet().key_bounds(2.0);
         assert_eq!(lo[0], !(132));
         assert_eq!(hi[0], !(-3));
