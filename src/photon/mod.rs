@@ -32,6 +32,7 @@ pub mod brdf;
 pub mod camera;
 pub mod converge;
 pub mod error;
+pub mod feedback;
 pub mod map;
 pub mod march;
 pub mod models;
