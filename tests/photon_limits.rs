@@ -437,6 +437,7 @@ fn photon_and_rattle_limits() {
     assert!(d.map_note.as_deref().unwrap().contains("MiB"));
     frames(&mut d, 1);
     let per_photon = d.map().total() as f64 / d.emitted() as f64;
+    eprintln!("rattles 1000: {per_photon:.1} landings per photon");
     assert!(per_photon > 10.0, "{per_photon}");
     assert_eq!(d.capped(), 0);
 }
@@ -464,7 +465,7 @@ fn rooms_of_one_and_of_4096_cells() {
             .count();
         assert!(lit > 1000, "{model}: {lit}");
     }
-    // 4096 cells a side: a dense grid would be 4103³ × 4 bytes, 263 GiB; it is never allocated.
+    // 4096 cells a side: a dense grid would be 4105³ × 4 bytes, 258 GiB; it is never allocated.
     let mut d = PhotonDweet::with_scene(
         cfg(&[("model", "cube"), ("photons", "500")]).unwrap(),
         Scene::boxed(4096).unwrap(),
@@ -472,6 +473,7 @@ fn rooms_of_one_and_of_4096_cells() {
     .unwrap();
     assert_eq!(d.map().kind(), "hash map");
     let note = d.map_note.clone().unwrap();
+    eprintln!("4096 room: {note}");
     assert!(
         note.contains("MiB") && note.contains("hash map") && note.contains("limit 512"),
         "{note}"

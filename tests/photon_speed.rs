@@ -63,6 +63,8 @@ fn bench_json_has_its_fields() {
         });
         assert!((num("steps_per_photon") - steps / photons).abs() < 1e-9);
         assert!((60.0..200.0).contains(&num("steps_per_photon")), "{j}");
+        // Capped photons are reported; the closed room has none.
+        assert_eq!(j["capped"].as_u64(), Some(0), "{j}");
         assert!(num("display_ms") >= num("pixels_ms"));
     }
 }

@@ -86,6 +86,9 @@ pub struct BenchResult {
     pub load_average: Option<f64>,
     /// Mean march steps per photon, over all samples.
     pub steps_per_photon: f64,
+    /// Photons stopped by the step cap over the whole run, warm-up included (0 in the
+    /// dweet's closed room; a capped photon costs [`super::march::MAX_STEPS`] steps).
+    pub capped: u64,
     /// Median ms of one headless `u(t)` call (default photons per call), over frames
     /// `0..frames` of a fresh dweet: for the `dweet` model, the JavaScript's own frame, the
     /// figure to compare with the JavaScript in Node (`benches/photon_js.mjs`).
@@ -266,6 +269,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
             .map(|v| median(&v)),
         load_average: load_average(),
         steps_per_photon: steps as f64 / photons.max(1) as f64,
+        capped: d.capped(),
         frame_ms: median(&frame_times),
         frames: cfg.frames,
         pixels_ms: median(&pix),

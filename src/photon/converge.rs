@@ -72,6 +72,8 @@ pub struct Row {
     pub photons: u64,
     /// March steps taken so far.
     pub steps: u64,
+    /// Photons stopped by the step cap so far (none in the dweet's closed room, but counted).
+    pub capped: u64,
     /// Relative RMSE of the irradiance estimate against the reference.
     pub rel_rmse: f64,
     /// The same with the reference's own noise variance subtracted (0 if it would go negative).
@@ -187,6 +189,7 @@ fn judge(d: &PhotonDweet, cells: &[super::march::Cell], r: &Reference, rc: &[u32
         frames: 0,
         photons: d.emitted(),
         steps: d.steps(),
+        capped: d.capped(),
         rel_rmse: rel,
         rel_rmse_net: net,
         brightness,

@@ -10,8 +10,9 @@
 //! Counts saturate at `u32::MAX`: a cell that reaches it stays there (and its pixel at full
 //! grey), while [`CellMap::total`], a `u64`, goes on counting every landing. In the JavaScript,
 //! `u[k]|=z` would make a count past 2^31-1 negative (ToInt32), and the pixel black. The
-//! brightest cell of the dweet's room gets about one landing in 1500 (the README has the figure),
-//! so it saturates after some 6·10^12 photons: about 2 days of the `fast` model on this machine.
+//! brightest cell of the dweet's room, the ceiling over the light, gets 6.8·10⁻⁴ landings per
+//! photon (`dweet` model; 7.8·10⁻⁴ for `ideal`; measured over 10 M photons), so it saturates
+//! after 6.3·10^12 photons (5.5·10^12): six days at 10 M photons per second.
 //! Tested from counts set near the limit ([`DenseGrid::set`], [`HashCells::set`]).
 
 use super::march::Cell;
