@@ -28,12 +28,25 @@ pub trait CellMap: Send + Sync + std::fmt::Debug {
             self.add(c);
         }
     }
-    /// Adds one count to each cell of every batch, in any order (the counts are the same as
-    /// adding them one by one). Called inside the tracing pool, so a map may spread the work
-    /// over its threads.
-    fn add_batches(&mut self, batches: &[Vec<Cell>]) {
+    /// Turns one batch of landings into what [`add_batches`](Self::add_batches) takes. Called
+    /// on the tracing threads, right after the batch is traced, so a map may do its per-cell
+    /// work there (the grid finds each cell's index). By default the cells are kept as they are.
+    fn prepare(&self, hits: Vec<Cell>) -> Batch {
+        Batch {
+            indices: Vec::new(),
+            cells: hits,
+        }
+    }
+    /// Adds one count for every landing of every batch, in any order (the counts are the same
+    /// as adding them one by one). Called inside the tracing pool, so a map may spread the
+    /// work over its threads.
+    fn add_batches(&mut self, batches: &[Batch]) {
         for b in batches {
-            self.add_all(b);
+            debug_assert!(
+                b.indices.is_empty(),
+                "indices belong to the map that made them"
+            );
+            self.add_all(&b.cells);
         }
     }
     /// The count of `cell` (0 if never hit: the JavaScript's `undefined`).
@@ -44,6 +57,16 @@ pub trait CellMap: Send + Sync + std::fmt::Debug {
     fn total(&self) -> u64;
     /// A short name for messages and benchmarks.
     fn kind(&self) -> &'static str;
+}
+
+/// One traced batch's landings, prepared by a map ([`CellMap::prepare`]): grid indices for the
+/// cells a grid holds, cells for the rest.
+#[derive(Debug, Clone, Default)]
+pub struct Batch {
+    /// Indices into the grid that prepared the batch.
+    pub indices: Vec<u32>,
+    /// Cells counted one by one.
+    pub cells: Vec<Cell>,
 }
 
 /// The largest dense grid, in bytes, before the map falls back to a hash map.
@@ -135,39 +158,50 @@ impl CellMap for DenseGrid {
         }
     }
 
-    /// On the pool's threads: each batch's grid cells are counted with atomic saturating adds
-    /// (integer adds of one, so the result does not depend on their order), the few cells
-    /// outside the grid afterwards, in order.
-    fn add_batches(&mut self, batches: &[Vec<Cell>]) {
-        use rayon::prelude::*;
-        use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
-        const { assert!(std::mem::align_of::<AtomicU32>() == std::mem::align_of::<u32>()) };
-        let n: usize = batches.iter().map(Vec::len).sum();
-        if batches.len() < 2 || rayon::current_num_threads() < 2 {
-            return batches.iter().for_each(|b| self.add_all(b));
+    fn prepare(&self, hits: Vec<Cell>) -> Batch {
+        let mut b = Batch {
+            indices: Vec::with_capacity(hits.len()),
+            cells: Vec::new(),
+        };
+        for c in hits {
+            match self.index(c) {
+                Some(i) => b.indices.push(i as u32),
+                None => b.cells.push(c),
+            }
         }
-        // SAFETY: AtomicU32 has the size, bit validity and (asserted above) alignment of u32,
-        // and `self.counts` is borrowed mutably here, so these atomics are its only access.
-        let counts: &[AtomicU32] =
-            unsafe { &*(self.counts.as_mut_slice() as *mut [u32] as *const [AtomicU32]) };
-        let grid = &*self;
-        let outside: Vec<Vec<Cell>> = batches
-            .par_iter()
-            .map(|b| {
-                let mut out = Vec::new();
-                for &c in b {
-                    match grid.index(c) {
-                        Some(i) => {
-                            let _ = counts[i].fetch_update(Relaxed, Relaxed, |v| v.checked_add(1));
+        b
+    }
+
+    /// On the pool's threads, without atomics: the grid is cut into one contiguous part per
+    /// thread, and each thread adds the landings that fall in its own part, reading every
+    /// batch's indices (a sequential read of 4 bytes a landing). Saturating adds of one, so the
+    /// counts do not depend on the order. The cells outside the grid follow, in order.
+    fn add_batches(&mut self, batches: &[Batch]) {
+        use rayon::prelude::*;
+        let parts = rayon::current_num_threads().max(1);
+        let n: usize = batches.iter().map(|b| b.indices.len()).sum();
+        let chunk = self.counts.len().div_ceil(parts).max(1);
+        if parts == 1 || n < 4096 {
+            for i in batches.iter().flat_map(|b| &b.indices) {
+                let c = &mut self.counts[*i as usize];
+                *c = c.saturating_add(1);
+            }
+        } else {
+            self.counts
+                .par_chunks_mut(chunk)
+                .enumerate()
+                .for_each(|(k, part)| {
+                    let base = (k * chunk) as u32;
+                    for i in batches.iter().flat_map(|b| &b.indices) {
+                        let j = i.wrapping_sub(base) as usize;
+                        if j < part.len() {
+                            part[j] = part[j].saturating_add(1);
                         }
-                        None => out.push(c),
                     }
-                }
-                out
-            })
-            .collect();
-        self.total += (n - outside.iter().map(Vec::len).sum::<usize>()) as u64;
-        for c in outside.iter().flatten() {
+                });
+        }
+        self.total += n as u64;
+        for c in batches.iter().flat_map(|b| &b.cells) {
             self.add(*c);
         }
     }
@@ -286,6 +320,8 @@ mod tests {
 
     #[test]
     fn batches_in_parallel_count_as_one_by_one() {
+        // Also through the default (cells only) path of the hash map.
+        let mut h = HashCells::new();
         let (lo, hi) = ([-10, -5, -3], [4, 2, 7]);
         let mut s = 99u64;
         let batches: Vec<Vec<Cell>> = (0..16)
@@ -311,12 +347,18 @@ mod tests {
                 .unwrap();
             let mut par = DenseGrid::new(lo, hi).unwrap();
             par.counts[0] = u32::MAX - 3; // saturates in parallel too
-            pool.install(|| par.add_batches(&batches));
+            pool.install(|| {
+                let prepared: Vec<Batch> = batches.iter().map(|b| par.prepare(b.clone())).collect();
+                par.add_batches(&prepared)
+            });
             let mut expect = one.clone();
             expect.counts[0] = (u32::MAX - 3).saturating_add(one.counts[0]);
             assert_eq!(par.cells(), expect.cells(), "{threads} threads");
             assert_eq!(par.total(), one.total());
         }
+        let prepared: Vec<Batch> = batches.iter().map(|b| h.prepare(b.clone())).collect();
+        h.add_batches(&prepared);
+        assert_eq!(h.cells(), one.cells());
         assert!(one.outside.len() > 10 && one.counts[0] > 4);
     }
 

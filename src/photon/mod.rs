@@ -373,12 +373,13 @@ impl PhotonDweet {
             .collect();
         let map = &mut self.map;
         let (steps, capped) = self.pool.install(|| {
-            let results: Vec<(Vec<march::Cell>, u64, u64)> = batches
+            let grid: &dyn CellMap = map.as_ref();
+            let results: Vec<(map::Batch, u64, u64)> = batches
                 .par_iter()
                 .map(|&(from, to)| {
                     let mut hits = Vec::with_capacity(4 * (to - from) as usize);
                     let (steps, capped) = run(from, to, &mut hits);
-                    (hits, steps, capped)
+                    (grid.prepare(hits), steps, capped)
                 })
                 .collect();
             let (hits, tallies): (Vec<_>, Vec<_>) =
