@@ -47,7 +47,8 @@ pub enum Command {
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
 #[derive(Debug, Clone, Default, ClapArgs)]
 pub struct DweetFlags {
-    /// Photon model: dweet (faithful), cube, ideal, fast (ideal in f32 lanes).
+    /// Photon model: dweet (faithful), cube, ideal, fast (ideal with closed-form flights),
+    /// lanes (ideal marched in f32 lanes).
     #[arg(long, value_name = "MODEL")]
     pub model: Option<String>,
     /// Photons traced per u(t) call in headless runs.
