@@ -131,7 +131,7 @@ fn floor_strip(d: &PhotonDweet, from: i32, to: i32) -> f64 {
 
 const RATIO_DWEET: f64 = 1.025;
 const RATIO_CUBE: f64 = 0.954;
-const RATIO_IDEAL: f64 = 0.972;
+const RATIO_IDEAL: f64 = 0.951; // 0.972 with the sine-and-cosine unit vectors: the same model, other photons
 
 #[test]
 fn light_reaching_the_floors_edges() {
