@@ -83,7 +83,7 @@ fn unavailable(reason: &str) -> Option<XServer> {
 
 /// The X server to use, or `None` (after printing why) when there is none to be had.
 fn x_server() -> Option<XServer> {
-    for tool in ["xdotool", "xwd"] {
+    for tool in ["xdotool", "xwd", "xlogo"] {
         if !on_path(tool) {
             return unavailable(&format!(
                 "`{tool}` is not installed (apt-get install xdotool x11-apps)"
@@ -594,6 +594,38 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
             .ok()?;
         (n > 50 && !t.contains("paused")).then_some(())
     });
+
+    // Focus loss: another client's window takes the input focus (X11 lets a client set it
+    // without a window manager). The dweet keeps running, a key pressed meanwhile goes to the
+    // other window, and once the focus comes back its keys work again.
+    let frame_of =
+        |t: &str| -> Option<u64> { t.split("| frame ").nth(1)?.split(' ').next()?.parse().ok() };
+    let mut other = Reap(
+        Command::new("xlogo")
+            .env("DISPLAY", &live.x)
+            .spawn()
+            .expect("starting xlogo (x11-apps)"),
+    );
+    let logo = wait_for(30, "the other window to appear", || {
+        xdo(&live.x, &["search", "--onlyvisible", "--class", "xlogo"])
+            .ok()?
+            .lines()
+            .next()
+            .map(str::to_string)
+    });
+    live.xdo(&["windowfocus", "--sync", &logo]);
+    let before = frame_of(&live.title()).unwrap();
+    live.keys(&["space"]); // to xlogo, not to the dweet
+    wait_for(30, "frames to advance without the focus", || {
+        let t = live.title();
+        (frame_of(&t)? > before + 30 && !t.contains("paused")).then_some(())
+    });
+    live.xdo(&["windowfocus", "--sync", &live.window]);
+    live.keys(&["space"]);
+    wait_for(30, "Space to pause once the focus is back", || {
+        live.title().contains("| paused").then_some(())
+    });
+    let _ = other.0.kill();
 
     live.keys(&["Escape"]);
     let (status, stderr) = live.exit(30);
