@@ -16,6 +16,7 @@ pub mod rain;
 pub mod seismo;
 pub mod squares;
 pub mod star;
+pub mod tangles;
 pub mod tiles;
 pub mod vortex;
 
@@ -34,4 +35,5 @@ pub static ALL: &[Entry] = &[
     bubbles::ENTRY,
     blinds::ENTRY,
     rain::ENTRY,
+    tangles::ENTRY,
 ];
