@@ -15,6 +15,8 @@
 //! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
 //!   overflowing coordinates);
 //! - [`image`]: `getImageData`/`putImageData`;
+//! - [`text`]: `fillText`, `strokeText`, `measureText`, with [`font`] (the `font` shorthand) and
+//!   [`faces`] (the shipped fonts);
 //! - [`style`]: the canvas element's CSS (`background`, `filter`), applied only at display time.
 //!
 //! Every method that takes numbers ignores the call when one of them is NaN or infinite, as the
@@ -24,12 +26,15 @@ pub mod arc;
 mod blend;
 pub mod composite;
 pub mod draw_image;
+pub mod faces;
+pub mod font;
 mod guard;
 pub mod image;
 pub mod path;
 pub mod rect;
 pub mod state;
 pub mod style;
+pub mod text;
 
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
@@ -38,6 +43,7 @@ pub use image::ImageData;
 pub use path::FillRule;
 pub use state::{DrawState, LineCap, LineJoin, Paint};
 pub use style::{CanvasStyle, Filter};
+pub use text::{TextAlign, TextBaseline, TextMetrics};
 
 /// The canvas size the site starts with, and restores on restart.
 pub const DEFAULT_WIDTH: u32 = 1920;

@@ -1,9 +1,12 @@
-//! The drawing state that `save()` pushes and `restore()` pops, and its setters.
+//! The drawing state that `save()` pushes and `restore()` pops, and its setters (the text
+//! state's are in `text.rs`).
 //!
 //! Styles are stored as the 8-bit colours the browser keeps. A setter given a value the browser
 //! would reject (an unparsable colour, a NaN alpha, a negative line width, an unknown composite
 //! name) leaves the state as it was, as the browser does.
 
+use super::font::FontSpec;
+use super::text::{TextAlign, TextBaseline};
 use super::{finite, CompositeOp, Context};
 use crate::color::{parse_css_color, Color, RColor};
 
@@ -188,6 +191,12 @@ pub struct DrawState {
     pub transform: Matrix,
     /// `imageSmoothingEnabled`: bilinear sampling in `drawImage`. Default: true.
     pub image_smoothing: bool,
+    /// `font`. Default: `10px sans-serif`.
+    pub font: FontSpec,
+    /// `textAlign`. Default: start.
+    pub text_align: TextAlign,
+    /// `textBaseline`. Default: alphabetic.
+    pub text_baseline: TextBaseline,
 }
 
 impl Default for DrawState {
@@ -203,6 +212,9 @@ impl Default for DrawState {
             miter_limit: 10.0,
             transform: Matrix::IDENTITY,
             image_smoothing: true,
+            font: FontSpec::default(),
+            text_align: TextAlign::Start,
+            text_baseline: TextBaseline::Alphabetic,
         }
     }
 }

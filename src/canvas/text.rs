@@ -1,0 +1,591 @@
+//! Text on the canvas: `font`, `textAlign`, `textBaseline`, `fillText`, `strokeText` and
+//! `measureText`.
+//!
+//! Text is laid out left to right from the shipped faces ([`faces`](super::faces)): one glyph
+//! per character, the primary face's glyph or the fallback's, advances and kerning in font units
+//! scaled to the size, with no hinting, ligatures or bidi. The glyph outlines become one path in
+//! user space, which is filled (nonzero) or stroked through the current transform with the fill
+//! or stroke style, `globalAlpha`, composite operation and line style, as any path is; the
+//! current path is left alone, as the spec says.
+//!
+//! The vertical offsets of `textBaseline` and the metrics of `measureText` follow Chrome's
+//! `TextMetrics` (which `@napi-rs/canvas` copies): the font box is the face's rounded ascent and
+//! descent, the em box its OS/2 typographic ascent and descent normalised to the size (in
+//! 1/64 px), `hanging` is 80% of the ascent, and the ink box is each glyph's bounds rounded
+//! to whole pixels around its own origin, as Skia's glyph bounds are (out across, to nearest
+//! up and down: Skia's are hinted vertically, ours are not, so the ink ascent and descent
+//! can differ from Skia's by a pixel).
+
+use super::composite::Shape;
+use super::faces::{face_for, primary_face, FaceRef, FAKE_ITALIC_SKEW};
+use super::font::FontSpec;
+use super::Context;
+use tiny_skia::{FillRule, Path, PathBuilder, Transform};
+use ttf_parser::GlyphId;
+
+/// `textAlign`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TextAlign {
+    /// `start`. Default. (Text is always left to right, so `start` is `left`.)
+    #[default]
+    Start,
+    /// `end` (= `right`).
+    End,
+    /// `left`.
+    Left,
+    /// `right`.
+    Right,
+    /// `center`.
+    Center,
+}
+
+impl TextAlign {
+    const ALL: [(TextAlign, &'static str); 5] = [
+        (TextAlign::Start, "start"),
+        (TextAlign::End, "end"),
+        (TextAlign::Left, "left"),
+        (TextAlign::Right, "right"),
+        (TextAlign::Center, "center"),
+    ];
+
+    /// The keyword.
+    pub fn name(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(a, _)| *a == self)
+            .map_or("start", |(_, n)| n)
+    }
+
+    /// The value for a keyword (case-sensitive, as the browser's enum), or `None`.
+    pub fn from_name(s: &str) -> Option<TextAlign> {
+        Self::ALL.iter().find(|(_, n)| *n == s).map(|(a, _)| *a)
+    }
+
+    /// How far the text starts from the anchor, for text `width` wide.
+    fn dx(self, width: f64) -> f64 {
+        match self {
+            TextAlign::Start | TextAlign::Left => 0.0,
+            TextAlign::End | TextAlign::Right => -width,
+            TextAlign::Center => -width / 2.0,
+        }
+    }
+}
+
+/// `textBaseline`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TextBaseline {
+    /// `alphabetic`. Default.
+    #[default]
+    Alphabetic,
+    /// `top`: the top of the em box.
+    Top,
+    /// `hanging`.
+    Hanging,
+    /// `middle`: the middle of the em box.
+    Middle,
+    /// `ideographic`: the bottom of the font box.
+    Ideographic,
+    /// `bottom`: the bottom of the em box.
+    Bottom,
+}
+
+impl TextBaseline {
+    const ALL: [(TextBaseline, &'static str); 6] = [
+        (TextBaseline::Alphabetic, "alphabetic"),
+        (TextBaseline::Top, "top"),
+        (TextBaseline::Hanging, "hanging"),
+        (TextBaseline::Middle, "middle"),
+        (TextBaseline::Ideographic, "ideographic"),
+        (TextBaseline::Bottom, "bottom"),
+    ];
+
+    /// The keyword.
+    pub fn name(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(b, _)| *b == self)
+            .map_or("alphabetic", |(_, n)| n)
+    }
+
+    /// The value for a keyword (case-sensitive), or `None`.
+    pub fn from_name(s: &str) -> Option<TextBaseline> {
+        Self::ALL.iter().find(|(_, n)| *n == s).map(|(b, _)| *b)
+    }
+}
+
+/// What `measureText` returns. Distances are in CSS px from the anchor point and the baseline
+/// given by `textAlign` and `textBaseline`; positive ascents are above it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TextMetrics {
+    /// The advance width of the text.
+    pub width: f64,
+    /// Distance from the anchor to the left of the ink (positive to the left).
+    pub actual_bounding_box_left: f64,
+    /// Distance from the anchor to the right of the ink.
+    pub actual_bounding_box_right: f64,
+    /// Distance from the baseline to the top of the ink.
+    pub actual_bounding_box_ascent: f64,
+    /// Distance from the baseline to the bottom of the ink (positive below).
+    pub actual_bounding_box_descent: f64,
+    /// Distance from the baseline to the top of the font box.
+    pub font_bounding_box_ascent: f64,
+    /// Distance from the baseline to the bottom of the font box.
+    pub font_bounding_box_descent: f64,
+    /// Distance from the baseline to the top of the em box.
+    pub em_height_ascent: f64,
+    /// Distance from the baseline to the bottom of the em box.
+    pub em_height_descent: f64,
+    /// Distance from the baseline to the hanging baseline.
+    pub hanging_baseline: f64,
+    /// Distance from the baseline to the alphabetic baseline.
+    pub alphabetic_baseline: f64,
+    /// Distance from the baseline to the ideographic baseline.
+    pub ideographic_baseline: f64,
+}
+
+/// One positioned glyph.
+#[derive(Debug, Clone, Copy)]
+struct Placed {
+    face: FaceRef,
+    glyph: GlyphId,
+    /// Pen position in px from the start of the text.
+    x: f64,
+    /// px per font unit.
+    scale: f64,
+}
+
+/// A laid-out line of text.
+#[derive(Debug, Clone)]
+struct Line {
+    glyphs: Vec<Placed>,
+    width: f64,
+}
+
+/// The vertical metrics of the primary face at a size, in px (Chrome's `FontMetrics`).
+#[derive(Debug, Clone, Copy)]
+struct VMetrics {
+    /// Rounded ascent (font box top), positive.
+    ascent: f64,
+    /// Rounded descent (font box bottom), positive.
+    descent: f64,
+    /// The em box's ascent, typographic metrics normalised to the size.
+    em_ascent: f64,
+    /// The em box's descent: size minus `em_ascent`.
+    em_descent: f64,
+}
+
+/// Rounds to the nearest 1/64 (Chrome's `LayoutUnit`).
+fn layout_unit(v: f64) -> f64 {
+    (v * 64.0).round() / 64.0
+}
+
+/// Skia's `SkScalarRoundToScalar`: floor(v + 0.5).
+fn skia_round(v: f64) -> f64 {
+    (v + 0.5).floor()
+}
+
+impl VMetrics {
+    fn of(spec: &FontSpec) -> VMetrics {
+        let f = primary_face(spec).id.face();
+        let s = spec.size / f.upem();
+        let ascent = skia_round(f.face.ascender() as f64 * s);
+        let descent = skia_round(-(f.face.descender() as f64) * s);
+        let (ta, td) = match (
+            f.face.typographic_ascender(),
+            f.face.typographic_descender(),
+        ) {
+            (Some(a), Some(d)) if a as i32 - (d as i32) > 0 => (a as f64, -(d as f64)),
+            _ => (ascent, descent),
+        };
+        let em_ascent = layout_unit(spec.size * ta / (ta + td));
+        VMetrics {
+            ascent,
+            descent,
+            em_ascent,
+            em_descent: layout_unit(spec.size) - em_ascent,
+        }
+    }
+
+    /// How far below `y` the alphabetic baseline is drawn for a `textBaseline`.
+    fn baseline_dy(&self, b: TextBaseline) -> f64 {
+        match b {
+            TextBaseline::Alphabetic => 0.0,
+            TextBaseline::Top => self.em_ascent,
+            TextBaseline::Hanging => self.hanging(),
+            TextBaseline::Middle => (self.em_ascent - self.em_descent) / 2.0,
+            TextBaseline::Ideographic => -self.descent,
+            TextBaseline::Bottom => -self.em_descent,
+        }
+    }
+
+    /// The hanging baseline above the alphabetic one: 80% of the ascent (Chrome, after FOP),
+    /// computed in f32 as Chrome does.
+    fn hanging(&self) -> f64 {
+        (self.ascent as f32 * 0.8) as f64
+    }
+}
+
+/// Lays `text` out in `spec`'s font: ASCII whitespace becomes spaces (the spec's text
+/// preparation), each character gets its face and glyph, kerning applies within one face.
+fn layout(text: &str, spec: &FontSpec) -> Line {
+    let primary = primary_face(spec);
+    let mut glyphs: Vec<Placed> = Vec::with_capacity(text.len());
+    let mut pen = 0.0;
+    for c in text.chars() {
+        let c = if matches!(c, '\t' | '\n' | '\x0C' | '\r') {
+            ' '
+        } else {
+            c
+        };
+        let (face, glyph) = face_for(primary, c);
+        let loaded = face.id.face();
+        let scale = spec.size / loaded.upem();
+        if let Some(prev) = glyphs.last() {
+            if prev.face.id == face.id {
+                pen += loaded.kerning(prev.glyph, glyph) * scale;
+            }
+        }
+        glyphs.push(Placed {
+            face,
+            glyph,
+            x: pen,
+            scale,
+        });
+        pen += loaded.advance(glyph) * scale;
+    }
+    Line { glyphs, width: pen }
+}
+
+/// Collects a glyph outline into a path builder, mapped from font units to user space.
+struct Outline<'a> {
+    pb: &'a mut PathBuilder,
+    /// font units -> user space: x = ox + sx * (gx + skew * gy), y = oy - sy * gy.
+    ox: f64,
+    oy: f64,
+    sx: f64,
+    sy: f64,
+    skew: f64,
+}
+
+impl Outline<'_> {
+    fn map(&self, x: f32, y: f32) -> (f32, f32) {
+        let (x, y) = (x as f64, y as f64);
+        (
+            (self.ox + self.sx * (x + self.skew * y)) as f32,
+            (self.oy - self.sy * y) as f32,
+        )
+    }
+}
+
+impl ttf_parser::OutlineBuilder for Outline<'_> {
+    fn move_to(&mut self, x: f32, y: f32) {
+        let (x, y) = self.map(x, y);
+        self.pb.move_to(x, y);
+    }
+    fn line_to(&mut self, x: f32, y: f32) {
+        let (x, y) = self.map(x, y);
+        self.pb.line_to(x, y);
+    }
+    fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
+        let (x1, y1) = self.map(x1, y1);
+        let (x, y) = self.map(x, y);
+        self.pb.quad_to(x1, y1, x, y);
+    }
+    fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
+        let (x1, y1) = self.map(x1, y1);
+        let (x2, y2) = self.map(x2, y2);
+        let (x, y) = self.map(x, y);
+        self.pb.cubic_to(x1, y1, x2, y2, x, y);
+    }
+    fn close(&mut self) {
+        self.pb.close();
+    }
+}
+
+/// The glyph outlines of a text to draw, in user space, split by synthetic bold.
+struct TextPaths {
+    /// Every glyph.
+    all: Option<Path>,
+    /// The glyphs to embolden, and the extra stroke width.
+    bold: Option<(Path, f64)>,
+}
+
+impl Context {
+    /// `x.font`: the current font, serialised as Chrome does (`"10px sans-serif"` by default).
+    pub fn font(&self) -> String {
+        self.state.font.to_css()
+    }
+
+    /// The current font, parsed.
+    pub fn font_spec(&self) -> &FontSpec {
+        &self.state.font
+    }
+
+    /// `x.font = css`: a CSS `font` shorthand (`"bold 40px Arial"`, `"italic 2em serif"`).
+    /// A string the browser would reject is ignored and the old font kept.
+    pub fn set_font(&mut self, css: &str) {
+        if let Some(f) = FontSpec::parse(css) {
+            self.state.font = f;
+        }
+    }
+
+    /// `x.textAlign`.
+    pub fn text_align(&self) -> &'static str {
+        self.state.text_align.name()
+    }
+
+    /// `x.textAlign = v`: `start`, `end`, `left`, `right` or `center`; other values are ignored.
+    pub fn set_text_align(&mut self, v: &str) {
+        if let Some(a) = TextAlign::from_name(v) {
+            self.state.text_align = a;
+        }
+    }
+
+    /// `x.textBaseline`.
+    pub fn text_baseline(&self) -> &'static str {
+        self.state.text_baseline.name()
+    }
+
+    /// `x.textBaseline = v`: `alphabetic`, `top`, `hanging`, `middle`, `ideographic` or
+    /// `bottom`; other values are ignored.
+    pub fn set_text_baseline(&mut self, v: &str) {
+        if let Some(b) = TextBaseline::from_name(v) {
+            self.state.text_baseline = b;
+        }
+    }
+
+    /// `x.measureText(text)` in the current font, align and baseline.
+    pub fn measure_text(&self, text: &str) -> TextMetrics {
+        let spec = &self.state.font;
+        let line = layout(text, spec);
+        let vm = VMetrics::of(spec);
+        let dx = self.state.text_align.dx(line.width);
+        let dy = vm.baseline_dy(self.state.text_baseline);
+        // Ink: each glyph's bounds rounded out around its own origin (y down).
+        let mut ink: Option<(f64, f64, f64, f64)> = None;
+        for g in &line.glyphs {
+            let Some(b) = g.face.id.face().face.glyph_bounding_box(g.glyph) else {
+                continue;
+            };
+            let s = g.scale;
+            let (mut l, mut r) = (b.x_min as f64 * s, b.x_max as f64 * s);
+            let (top, bottom) = (-(b.y_max as f64) * s, -(b.y_min as f64) * s);
+            if g.face.fake_italic {
+                l += FAKE_ITALIC_SKEW * b.y_min.min(0) as f64 * s;
+                r += FAKE_ITALIC_SKEW * b.y_max.max(0) as f64 * s;
+            }
+            let o = if g.face.fake_bold {
+                FaceRef::fake_bold_width(spec.size) / 2.0
+            } else {
+                0.0
+            };
+            // Across: rounded out, as Skia's glyph bounds. Up and down: rounded to nearest,
+            // which comes closer to Skia's hinted bounds (overshoots of 0.4 px snap to the
+            // baseline) than rounding out does.
+            let gb = (
+                g.x + (l - o).floor(),
+                (top - o).round(),
+                g.x + (r + o).ceil(),
+                (bottom + o).round(),
+            );
+            ink = Some(match ink {
+                None => gb,
+                Some(i) => (i.0.min(gb.0), i.1.min(gb.1), i.2.max(gb.2), i.3.max(gb.3)),
+            });
+        }
+        let (l, t, r, b) = ink.unwrap_or((0.0, 0.0, 0.0, 0.0));
+        TextMetrics {
+            width: line.width,
+            actual_bounding_box_left: -(l + dx),
+            actual_bounding_box_right: r + dx,
+            actual_bounding_box_ascent: -(t + dy),
+            actual_bounding_box_descent: b + dy,
+            font_bounding_box_ascent: vm.ascent - dy,
+            font_bounding_box_descent: vm.descent + dy,
+            em_height_ascent: vm.em_ascent - dy,
+            em_height_descent: vm.em_descent + dy,
+            hanging_baseline: vm.hanging() - dy,
+            alphabetic_baseline: -dy,
+            ideographic_baseline: -vm.descent - dy,
+        }
+    }
+
+    /// `x.fillText(text, x, y, maxWidth)`: fills the text with the fill style.
+    ///
+    /// Ignored, as the spec says, when `x`, `y` or `maxWidth` is NaN or infinite, or `maxWidth`
+    /// is zero or negative. A `maxWidth` below the text's width condenses it horizontally to fit.
+    pub fn fill_text(&mut self, text: &str, x: f64, y: f64, max_width: Option<f64>) {
+        let Some((paths, ts)) = self.text_paths(text, x, y, max_width) else {
+            return;
+        };
+        let color = self.state.fill.color();
+        if let Some(p) = &paths.all {
+            self.paint_shape(p, Shape::Fill(FillRule::Winding), color, ts);
+        }
+        if let Some((p, w)) = &paths.bold {
+            let mut stroke = self.state.to_stroke();
+            stroke.width = *w as f32;
+            stroke.line_join = tiny_skia::LineJoin::Miter;
+            stroke.miter_limit = 4.0;
+            self.paint_shape(p, Shape::Stroke(&stroke), color, ts);
+        }
+    }
+
+    /// `x.strokeText(text, x, y, maxWidth)`: strokes the glyph outlines with the stroke style
+    /// and line style, under the current transform. Ignored as [`fill_text`](Self::fill_text) is.
+    /// Synthetic bold widens the stroke by its extra width.
+    pub fn stroke_text(&mut self, text: &str, x: f64, y: f64, max_width: Option<f64>) {
+        let Some((paths, ts)) = self.text_paths(text, x, y, max_width) else {
+            return;
+        };
+        let mut stroke = self.state.to_stroke();
+        if let Some((_, w)) = &paths.bold {
+            stroke.width += *w as f32;
+        }
+        let color = self.state.stroke.color();
+        if let Some(p) = &paths.all {
+            self.paint_shape(p, Shape::Stroke(&stroke), color, ts);
+        }
+    }
+
+    /// The outlines of `text` at `(x, y)` in user space and the transform to draw them with,
+    /// or `None` when nothing is to be drawn.
+    fn text_paths(
+        &self,
+        text: &str,
+        x: f64,
+        y: f64,
+        max_width: Option<f64>,
+    ) -> Option<(TextPaths, Transform)> {
+        if !x.is_finite() || !y.is_finite() {
+            return None;
+        }
+        if let Some(m) = max_width {
+            if !m.is_finite() || m <= 0.0 {
+                return None;
+            }
+        }
+        if !self.state.transform.is_invertible() || self.state.font.size <= 0.0 {
+            return None;
+        }
+        let spec = &self.state.font;
+        let line = layout(text, spec);
+        let condense = match max_width {
+            Some(m) if m < line.width => m / line.width,
+            _ => 1.0,
+        };
+        let x0 = x + self.state.text_align.dx(line.width * condense);
+        let y0 = y + VMetrics::of(spec).baseline_dy(self.state.text_baseline);
+        let (mut all, mut bold) = (PathBuilder::new(), PathBuilder::new());
+        let mut bold_width = 0.0;
+        for g in &line.glyphs {
+            for pb in [Some(&mut all), g.face.fake_bold.then_some(&mut bold)]
+                .into_iter()
+                .flatten()
+            {
+                let mut o = Outline {
+                    pb,
+                    ox: x0 + g.x * condense,
+                    oy: y0,
+                    sx: g.scale * condense,
+                    sy: g.scale,
+                    skew: if g.face.fake_italic {
+                        FAKE_ITALIC_SKEW
+                    } else {
+                        0.0
+                    },
+                };
+                g.face.id.face().face.outline_glyph(g.glyph, &mut o);
+            }
+            if g.face.fake_bold {
+                bold_width = FaceRef::fake_bold_width(spec.size);
+            }
+        }
+        let paths = TextPaths {
+            all: all.finish(),
+            bold: bold.finish().map(|p| (p, bold_width)),
+        };
+        Some((paths, self.state.transform.to_skia()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn align_and_baseline_keywords() {
+        let mut x = Context::new();
+        assert_eq!((x.text_align(), x.text_baseline()), ("start", "alphabetic"));
+        x.set_text_align("center");
+        x.set_text_align("CENTER"); // the IDL enum is case-sensitive: ignored
+        x.set_text_align("bogus");
+        x.set_text_baseline("middle");
+        x.set_text_baseline("");
+        assert_eq!((x.text_align(), x.text_baseline()), ("center", "middle"));
+        for (a, n) in TextAlign::ALL {
+            assert_eq!(TextAlign::from_name(n), Some(a));
+            assert_eq!(a.name(), n);
+        }
+        for (b, n) in TextBaseline::ALL {
+            assert_eq!(TextBaseline::from_name(n), Some(b));
+            assert_eq!(b.name(), n);
+        }
+    }
+
+    #[test]
+    fn metrics_of_40px_arial_match_skias() {
+        // Measured with @napi-rs/canvas (Skia, Liberation Sans via fontconfig) for "Hello".
+        let mut x = Context::new();
+        x.set_font("40px Arial");
+        let m = x.measure_text("Hello");
+        assert_eq!(m.width, 91.15234375);
+        assert_eq!(
+            (m.font_bounding_box_ascent, m.font_bounding_box_descent),
+            (36.0, 8.0)
+        );
+        assert_eq!(
+            (m.em_height_ascent, m.em_height_descent),
+            (31.03125, 8.96875)
+        );
+        assert_eq!(m.actual_bounding_box_left, -3.0);
+        assert_eq!(m.actual_bounding_box_right, 89.90625);
+        assert_eq!(m.actual_bounding_box_descent, 0.0);
+        // Skia's hinted 'l' reaches 30 px; its outline 28.98 px.
+        assert_eq!(m.actual_bounding_box_ascent, 29.0);
+        assert!((m.hanging_baseline - 28.8).abs() < 1e-5);
+        assert_eq!(m.ideographic_baseline, -8.0);
+        // Each baseline moves the boxes by Chrome's offset.
+        for (b, dy) in [
+            ("top", 31.03125),
+            ("middle", 11.03125),
+            ("bottom", -8.96875),
+            ("ideographic", -8.0),
+        ] {
+            x.set_text_baseline(b);
+            let mb = x.measure_text("Hello");
+            assert_eq!(mb.font_bounding_box_ascent, 36.0 - dy, "{b}");
+            assert_eq!(mb.alphabetic_baseline, -dy, "{b}");
+        }
+        x.set_text_baseline("alphabetic");
+        x.set_text_align("center");
+        let mc = x.measure_text("Hello");
+        assert_eq!(mc.actual_bounding_box_left, 91.15234375 / 2.0 - 3.0);
+        x.set_text_align("end");
+        assert_eq!(
+            x.measure_text("Hello").actual_bounding_box_right,
+            89.90625 - 91.15234375
+        );
+    }
+
+    #[test]
+    fn kerning_and_whitespace_in_layout() {
+        let spec = FontSpec::parse("40px Arial").unwrap();
+        // Skia: "AVAVA" 121.5234375, "\t\n" two spaces 22.2265625.
+        assert_eq!(layout("AVAVA", &spec).width, 121.5234375);
+        assert_eq!(layout("\t\n", &spec).width, 22.2265625);
+        assert_eq!(layout("", &spec).width, 0.0);
+        // A character no face has: the missing-glyph box, 1536 units wide in Liberation Sans.
+        assert_eq!(layout("中", &spec).width, 30.0);
+    }
+}
