@@ -14,11 +14,13 @@
 //! 1/64 px), `hanging` is 80% of the ascent, and the ink box is each glyph's bounds rounded
 //! to whole pixels around its own origin, as Skia's glyph bounds are (out across, to nearest
 //! up and down: Skia's are hinted vertically, ours are not, so the ink ascent and descent
-//! can differ from Skia's by a pixel).
+//! can differ from Skia's by a pixel). Glyph origins are snapped as Skia's glyph cache snaps
+//! them (see [`GLYPH_CACHE_MAX_PX`]), so text at fractional positions lands on the same pixels.
 
 use super::composite::Shape;
 use super::faces::{face_for, primary_face, FaceRef, FAKE_ITALIC_SKEW};
 use super::font::FontSpec;
+use super::state::Matrix;
 use super::Context;
 use tiny_skia::{FillRule, Path, PathBuilder, Transform};
 use ttf_parser::GlyphId;
@@ -226,11 +228,14 @@ impl VMetrics {
 }
 
 /// Lays `text` out in `spec`'s font: ASCII whitespace becomes spaces (the spec's text
-/// preparation), each character gets its face and glyph, kerning applies within one face.
+/// preparation), each character gets its face and glyph, kerning applies within one face and
+/// not across a space (Skia shapes " A" in Liberation Sans as 569 + 1366 units, leaving out the
+/// font's space-A pair, as a word-by-word shaper does).
 fn layout(text: &str, spec: &FontSpec) -> Line {
     let primary = primary_face(spec);
     let mut glyphs: Vec<Placed> = Vec::with_capacity(text.len());
     let mut pen = 0.0;
+    let mut prev_char = ' ';
     for c in text.chars() {
         let c = if matches!(c, '\t' | '\n' | '\x0C' | '\r') {
             ' '
@@ -241,7 +246,7 @@ fn layout(text: &str, spec: &FontSpec) -> Line {
         let loaded = face.id.face();
         let scale = spec.size / loaded.upem();
         if let Some(prev) = glyphs.last() {
-            if prev.face.id == face.id {
+            if prev.face.id == face.id && c != ' ' && prev_char != ' ' {
                 pen += loaded.kerning(prev.glyph, glyph) * scale;
             }
         }
@@ -252,8 +257,58 @@ fn layout(text: &str, spec: &FontSpec) -> Line {
             scale,
         });
         pen += loaded.advance(glyph) * scale;
+        prev_char = c;
     }
     Line { glyphs, width: pen }
+}
+
+/// The largest glyph, in device px, that Skia draws from its glyph cache (`kSkSideTooBigForAtlas`);
+/// larger text is drawn as paths.
+pub const GLYPH_CACHE_MAX_PX: f64 = 256.0;
+
+/// Where Skia puts a cached glyph: its origin snapped in device space, to a quarter pixel
+/// across and a whole pixel down for axis-aligned text, to a quarter pixel both ways otherwise.
+/// Text past [`GLYPH_CACHE_MAX_PX`] is drawn as paths, at exact positions.
+#[derive(Debug, Clone, Copy)]
+struct GlyphSnap {
+    m: Matrix,
+    inv: Option<Matrix>,
+    axis_aligned: bool,
+}
+
+impl GlyphSnap {
+    fn new(m: &Matrix, size: f64) -> GlyphSnap {
+        let scale = m.a.hypot(m.b).max(m.c.hypot(m.d));
+        let det = m.a * m.d - m.b * m.c;
+        let inv = (size * scale <= GLYPH_CACHE_MAX_PX && det != 0.0).then(|| Matrix {
+            a: m.d / det,
+            b: -m.b / det,
+            c: -m.c / det,
+            d: m.a / det,
+            e: (m.c * m.f - m.d * m.e) / det,
+            f: (m.b * m.e - m.a * m.f) / det,
+        });
+        GlyphSnap {
+            m: *m,
+            inv,
+            axis_aligned: m.b == 0.0 && m.c == 0.0,
+        }
+    }
+
+    /// The user-space origin a glyph at `(x, y)` is drawn at.
+    fn origin(&self, x: f64, y: f64) -> (f64, f64) {
+        let Some(inv) = self.inv else {
+            return (x, y);
+        };
+        let quarter = |v: f64| (v * 4.0 + 0.5).floor() / 4.0;
+        let (dx, dy) = self.m.apply(x, y);
+        let dy = if self.axis_aligned {
+            (dy + 0.5).floor()
+        } else {
+            quarter(dy)
+        };
+        inv.apply(quarter(dx), dy)
+    }
 }
 
 /// Collects a glyph outline into a path builder, mapped from font units to user space.
@@ -478,15 +533,17 @@ impl Context {
         let y0 = y + VMetrics::of(spec).baseline_dy(self.state.text_baseline);
         let (mut all, mut bold) = (PathBuilder::new(), PathBuilder::new());
         let mut bold_width = 0.0;
+        let snap = GlyphSnap::new(&self.state.transform, spec.size);
         for g in &line.glyphs {
+            let (ox, oy) = snap.origin(x0 + g.x * condense, y0);
             for pb in [Some(&mut all), g.face.fake_bold.then_some(&mut bold)]
                 .into_iter()
                 .flatten()
             {
                 let mut o = Outline {
                     pb,
-                    ox: x0 + g.x * condense,
-                    oy: y0,
+                    ox,
+                    oy,
                     sx: g.scale * condense,
                     sy: g.scale,
                     skew: if g.face.fake_italic {
@@ -585,6 +642,11 @@ mod tests {
         assert_eq!(layout("AVAVA", &spec).width, 121.5234375);
         assert_eq!(layout("\t\n", &spec).width, 22.2265625);
         assert_eq!(layout("", &spec).width, 0.0);
+        // No kerning across a space: Skia's " A" is 569 + 1366 units; "11" is kerned by -152.
+        let at_2048 = FontSpec::parse("2048px Arial").unwrap();
+        assert_eq!(layout(" A", &at_2048).width, 1935.0);
+        assert_eq!(layout("11", &at_2048).width, 2126.0);
+        assert_eq!(layout("ff", &at_2048).width, 1101.0);
         // A character no face has: the missing-glyph box, 1536 units wide in Liberation Sans.
         assert_eq!(layout("中", &spec).width, 30.0);
     }
