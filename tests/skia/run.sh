@@ -34,4 +34,14 @@ bin="$target/$profile/dweet"
 node --test --test-reporter=spec "$here/selftest.mjs"
 
 out="${DWEET_SKIA_OUT:-$root/target/skia}"
-exec node "$here/compare.mjs" --bin "$bin" --out "$out" --cases "$@"
+
+# Canvas text: the same calls in Skia and in the Rust Context (text.mjs, examples/text_calls.rs).
+case "$profile" in
+  debug) (cd "$root" && cargo build --example text_calls) ;;
+  release) (cd "$root" && cargo build --release --example text_calls) ;;
+esac
+text_rc=0
+node "$here/text.mjs" --bin "$target/$profile/examples/text_calls" --out "$out/text" || text_rc=$?
+
+node "$here/compare.mjs" --bin "$bin" --out "$out" --cases "$@" || exit $?
+exit "$text_rc"

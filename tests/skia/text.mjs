@@ -53,6 +53,19 @@ export function runNode(kase) {
   return { data: premultiply(data), measures };
 }
 
+/** The box of pixels at least half covered (alpha > 127), and the total coverage in pixels. */
+export function inkBox(width, height, premul) {
+  let [l, t, r, b, ink] = [Infinity, Infinity, -1, -1, 0];
+  for (let y = 0; y < height; y++) {
+    for (let x = 0; x < width; x++) {
+      const a = premul[(y * width + x) * 4 + 3];
+      ink += a / 255;
+      if (a > 127) [l, t, r, b] = [Math.min(l, x), Math.min(t, y), Math.max(r, x), Math.max(b, y)];
+    }
+  }
+  return { l, t, r, b, ink };
+}
+
 function fmt(v) {
   return v === Infinity ? 'inf' : v.toFixed(2);
 }
@@ -71,7 +84,7 @@ function main() {
   for (const d of [rustDir, nodeDir, diffDir]) mkdirSync(d, { recursive: true });
   const rust = JSON.parse(execFileSync(args.bin, [join(here, 'text', 'cases.json'), rustDir], { encoding: 'utf8' }));
   const failures = [];
-  const rows = [['text case', 'size', 'PSNR dB', 'max diff', '% px differing']];
+  const rows = [['text case', 'size', 'PSNR dB', 'max diff', '% px differing', 'ink box skia', 'ink box rust', 'ink rust/skia']];
   const mrows = [['font', 'text', ...METRICS.map((k) => `${k.replace('BoundingBox', 'BB')} skia/rust`)]];
   for (const kase of spec.cases) {
     const node = runNode(kase);
@@ -82,8 +95,12 @@ function main() {
     const m = compareBitmaps(kase.width, kase.height, node.data, rpre);
     if (m.maxDiff > 0) writeFileSync(join(diffDir, `${kase.name}.png`), encodePng(kase.width, kase.height, diffImage(kase.width, kase.height, node.data, rpre)));
     if (kase.calls.some(([n]) => n !== 'measure' && /Text|Rect/.test(n))) {
-      rows.push([kase.name, `${kase.width}x${kase.height}`, fmt(m.psnr), m.maxDiff, ((100 * m.diffPixels) / m.pixels).toFixed(2)]);
+      const [bn, br] = [inkBox(kase.width, kase.height, node.data), inkBox(kase.width, kase.height, rpre)];
+      const box = (q) => `${q.l},${q.t}-${q.r},${q.b}`;
+      rows.push([kase.name, `${kase.width}x${kase.height}`, fmt(m.psnr), m.maxDiff, ((100 * m.diffPixels) / m.pixels).toFixed(2), box(bn), box(br), (br.ink / bn.ink).toFixed(3)]);
       if (m.psnr < spec.minPsnr) failures.push(`${kase.name}: PSNR ${fmt(m.psnr)} dB is below ${spec.minPsnr} dB`);
+      const off = Math.max(...['l', 't', 'r', 'b'].map((k) => Math.abs(bn[k] - br[k])));
+      if (off > spec.maxInkBoxDiff) failures.push(`${kase.name}: ink box ${box(br)} is ${off} px from Skia's ${box(bn)}`);
     }
     node.measures.forEach((nm, k) => {
       const rm = r.measures[k];
