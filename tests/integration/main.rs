@@ -9,5 +9,6 @@ mod nonfinite;
 mod paths;
 mod rects;
 mod strokes;
+mod text;
 mod transforms;
 mod util;
