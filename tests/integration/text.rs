@@ -333,3 +333,23 @@ fn copy_composite_clears_outside_the_text() {
     let (l, _, r, _) = ink_box(&x).unwrap();
     assert_eq!(px(&x, (l + r) / 2, 50), [0, 255, 0, 255]);
 }
+
+#[test]
+fn extreme_sizes_and_positions_do_not_panic() {
+    let mut x = Context::with_size(64, 48);
+    for font in ["1e30px Arial", "1e300px Arial", "1e-30px Arial", "3e38px a"] {
+        x.set_font(font);
+        for (px_, py) in [(0.0, 40.0), (1e300, 0.0), (-1e30, 1e30), (3e38, -3e38)] {
+            x.fill_text("Wq\u{2603}", px_, py, None);
+            x.stroke_text("Wq", px_, py, Some(1e-300));
+            let m = x.measure_text("Wq");
+            assert!(m.width >= 0.0);
+        }
+    }
+    x.set_font("10px Arial");
+    x.rotate(1.0);
+    x.scale(1e20, 1e-20);
+    x.fill_text(&"long ".repeat(2000), 0.0, 0.0, None);
+    let p = x.pixmap().unwrap();
+    assert!(p.pixels().iter().all(|c| c.red() <= c.alpha()));
+}
