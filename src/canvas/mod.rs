@@ -15,8 +15,8 @@
 //! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
 //!   overflowing coordinates);
 //! - [`image`]: `getImageData`/`putImageData`;
-//! - [`text`]: `fillText`, `strokeText`, `measureText`, with [`font`] (the `font` shorthand) and
-//!   [`faces`] (the shipped fonts);
+//! - [`text`]: `fillText`, `strokeText`, `measureText`, with [`font`] (the `font` shorthand),
+//!   [`faces`] (the shipped fonts) and [`glyphs`] (layout and outlines);
 //! - [`style`]: the canvas element's CSS (`background`, `filter`), applied only at display time.
 //!
 //! Every method that takes numbers ignores the call when one of them is NaN or infinite, as the
@@ -28,6 +28,7 @@ pub mod composite;
 pub mod draw_image;
 pub mod faces;
 pub mod font;
+pub mod glyphs;
 mod guard;
 pub mod image;
 pub mod path;
