@@ -5,23 +5,25 @@
 //
 // Usage: node tests/corpus/node_run.mjs [--frames N=120] [--ids a,b,..] [--sample K]
 //          [--out DIR=target/corpus-node] [--png-frames 0,30,60,119|none] [--seed 0]
-//          [--jobs J=1] [--apis] [--corpus FILE] [--quiet]
+//          [--jobs J=1] [--apis] [--corpus FILE] [--quiet] [--update]
+// --update keeps DIR's results.json and frames and replaces only the dweets run now (to rerun a
+// few after a harness change); their frames and settings must match the earlier run's.
 //
 // Each dweet runs in a child process (a pool of J), so a dweet that brings the process down (an
 // allocation that fails in native code, say) is recorded as "crash" and the run goes on.
 
 import { fork } from 'node:child_process';
-import { mkdirSync, writeFileSync, renameSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, readFileSync, writeFileSync, renameSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { CorpusRunner, FRAME_TIMEOUT_MS, ROOT, unpremultiply } from './runner.mjs';
 import { corpusPath, frameFile, loadCorpus, select } from './corpus.mjs';
 import { encodePng } from '../skia/metrics.mjs';
 
-const USAGE = 'usage: node tests/corpus/node_run.mjs [--frames N] [--ids a,b] [--sample K] [--out DIR] [--png-frames 0,30,60,119|none] [--seed S] [--jobs J] [--apis] [--corpus FILE] [--quiet]';
+const USAGE = 'usage: node tests/corpus/node_run.mjs [--frames N] [--ids a,b] [--sample K] [--out DIR] [--png-frames 0,30,60,119|none] [--seed S] [--jobs J] [--apis] [--corpus FILE] [--quiet] [--update]';
 
 function parseArgs(argv) {
-  const a = { frames: 120, ids: null, sample: 0, out: join(ROOT, 'target', 'corpus-node'), pngFrames: null, seed: 0, jobs: 1, apis: false, corpus: null, quiet: false, child: false };
+  const a = { frames: 120, ids: null, sample: 0, out: join(ROOT, 'target', 'corpus-node'), pngFrames: null, seed: 0, jobs: 1, apis: false, corpus: null, quiet: false, child: false, update: false };
   const whole = (k, v, min = 0) => {
     const n = Number(v);
     if (!Number.isInteger(n) || n < min) throw new Error(`${k} needs a whole number >= ${min}, not ${JSON.stringify(v)}`);
@@ -45,6 +47,7 @@ function parseArgs(argv) {
     else if (k === '--apis') a.apis = true;
     else if (k === '--corpus') a.corpus = val();
     else if (k === '--quiet') a.quiet = true;
+    else if (k === '--update') a.update = true;
     else if (k === '--child') a.child = true;
     else if (k === '--help' || k === '-h') {
       console.log(USAGE);
@@ -201,7 +204,16 @@ async function main() {
   const corpus = loadCorpus(path);
   const dweets = select(corpus.dweets, { ids: a.ids, k: a.sample });
   const framesDir = join(a.out, 'frames');
-  rmSync(framesDir, { recursive: true, force: true });
+  const resultsPath = join(a.out, 'results.json');
+  let earlier = null;
+  if (a.update && existsSync(resultsPath)) {
+    earlier = JSON.parse(readFileSync(resultsPath, 'utf8'));
+    if (earlier.frames !== a.frames || earlier.seed !== a.seed || String(earlier.png_frames) !== String(a.pngFrames)) {
+      throw new Error(`--update: ${resultsPath} was run with frames ${earlier.frames}, seed ${earlier.seed}, PNG frames [${earlier.png_frames}]; give the same`);
+    }
+    const ids = new Set(dweets.map((d) => d.id));
+    for (const f of existsSync(framesDir) ? readdirSync(framesDir) : []) if (ids.has(Number(f.split('-')[0]))) rmSync(join(framesDir, f));
+  } else rmSync(framesDir, { recursive: true, force: true });
   mkdirSync(framesDir, { recursive: true });
   const opts = { frames: a.frames, pngFrames: a.pngFrames, seed: a.seed, apis: a.apis, framesDir };
   console.error(`node_run: ${dweets.length} dweets from ${path}, ${a.frames} frames, seed ${a.seed}, PNG frames [${a.pngFrames}], ${a.jobs} job(s), into ${a.out}`);
@@ -212,17 +224,24 @@ async function main() {
       console.error(`[${done}/${total}] ${r.id} ${r.status} ${r.ms_per_frame ?? '-'} ms/frame${r.uses_random ? ' random' : ''}${err}`);
     }
   });
-  const summary = summarise(recs);
-  const out = { frames: a.frames, seed: a.seed, png_frames: a.pngFrames, corpus: path, node: process.version, wall_s: Math.round((Date.now() - t0) / 100) / 10, summary, dweets: recs };
+  let all = recs;
+  if (earlier) {
+    const fresh = new Map(recs.map((r) => [r.id, r]));
+    all = earlier.dweets.map((r) => fresh.get(r.id) ?? r);
+    const had = new Set(earlier.dweets.map((r) => r.id));
+    all.push(...recs.filter((r) => !had.has(r.id)));
+  }
+  const summary = summarise(all);
+  const out = { frames: a.frames, seed: a.seed, png_frames: a.pngFrames, corpus: path, node: process.version, wall_s: Math.round((Date.now() - t0) / 100) / 10 + (earlier?.wall_s ?? 0), summary, dweets: all };
   mkdirSync(a.out, { recursive: true });
-  writeFileSync(join(a.out, 'results.json'), JSON.stringify(out, null, 1) + '\n');
+  writeFileSync(resultsPath, JSON.stringify(out, null, 1) + '\n');
   const s = summary;
-  console.log(`${s.dweets} dweets, ${a.frames} frames each, ${out.wall_s} s`);
+  console.log(`${s.dweets} dweets${earlier ? ` (${recs.length} run now, the rest from the earlier run)` : ''}, ${a.frames} frames each, ${out.wall_s} s`);
   for (const k of ['clean', 'error', 'timeout', 'crash']) if (s.status[k]) console.log(`  ${k.padEnd(8)} ${String(s.status[k]).padStart(4)}  ${s.share[k]}%`);
   console.log(`  median ms per frame ${s.median_ms_per_frame} (90th percentile ${s.p90_ms_per_frame}); ${s.uses_random} use Math.random`);
   console.log('  most common errors:');
   for (const e of s.top_errors.slice(0, 10)) console.log(`    ${String(e.count).padStart(3)}  ${e.error.slice(0, 100)}  (${e.ids.join(',')})`);
-  console.log(`results: ${join(a.out, 'results.json')}`);
+  console.log(`results: ${resultsPath}`);
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {

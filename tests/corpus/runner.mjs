@@ -117,7 +117,8 @@ function attachStyle(el) {
  * - `document`: `body` (style, innerHTML, appendChild), `createElement('canvas')` (a new Skia
  *   canvas with a style), `getElementById('c')`/`querySelector('#c'|'canvas')` giving `c`.
  * - `innerWidth`/`innerHeight` and `screen`: a 1920x1080 fullscreen view.
- * - `Path2D`, `ImageData`, `Image`, `DOMMatrix` from @napi-rs/canvas; `console` as a no-op.
+ * - `Path2D`, `ImageData`, `Image`, `DOMMatrix`, `DOMPoint`, `DOMRect` from @napi-rs/canvas
+ *   (DOMMatrix converting a sequence's items to numbers, as the browser does); `console` as a no-op.
  * Event handlers (`onclick=`, `c.onmousemove=`) are plain properties and never fire (no input).
  */
 function browserStandIns(g, c) {
@@ -133,6 +134,14 @@ function browserStandIns(g, c) {
     getElementById: (id) => (id === 'c' ? c : null),
     querySelector: (s) => (s === '#c' || s === 'canvas' ? c : null),
   };
+  // The browser's DOMMatrix takes any sequence of numbers, converting each (ToNumber: strings
+  // too); @napi-rs/canvas's throws "Expected number" for a string, so sequences are converted here.
+  class DOMMatrix extends canvasLib.DOMMatrix {
+    constructor(init) {
+      const seq = init !== null && typeof init === 'object' && typeof init[Symbol.iterator] === 'function';
+      super(seq ? Array.from(init, (v) => Number(v)) : init);
+    }
+  }
   const noop = () => {};
   Object.assign(g, {
     window: g,
@@ -147,7 +156,9 @@ function browserStandIns(g, c) {
     Path2D: canvasLib.Path2D,
     ImageData: canvasLib.ImageData,
     Image: canvasLib.Image,
-    DOMMatrix: canvasLib.DOMMatrix,
+    DOMMatrix,
+    DOMPoint: canvasLib.DOMPoint,
+    DOMRect: canvasLib.DOMRect,
     console: { log: noop, warn: noop, error: noop, info: noop, debug: noop },
   });
 }

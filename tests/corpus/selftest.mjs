@@ -139,6 +139,9 @@ test('the browser stand-ins: window is the global, document finds c, event handl
   assert.equal(r.global.u.e, 'function');
   assert.equal(r.global.u.cv, true);
   assert.equal(r.global.u.p, true);
+  const m = run('u.p=new DOMMatrix([..."3000030000350000"]).transformPoint(new DOMPoint(1,2,3));u.q=[u.p.x,u.p.y,u.p.z,u.p.w]');
+  assert.equal(m.firstError, null, 'DOMMatrix converts a sequence of strings, as in a browser');
+  assert.deepEqual(plain(m.global.u.q), [3, 6, 9, 15], "m34=5 puts 5z in w");
   assert.match(run('new AudioContext').firstError, /^ReferenceError: AudioContext is not defined/);
 });
 
