@@ -13,9 +13,12 @@
 //   `S`/`C`/`T` the realm's Math.sin/cos/tan, `R` the site's function text, `time`, `frame` and
 //   `FPS` the page's globals. Assigning c.width/c.height clears the bitmap and resets the context
 //   state: @napi-rs/canvas does that itself, with the browser's number conversion (selftest.mjs).
-// - `u` is `new Function("t", code)` made by the realm's own Function constructor, sloppy, at
-//   global scope, as the page does after loading. When the code does not compile, the site's
-//   fallback (newCode's catch) applies: `u` becomes a function that throws that error, every frame.
+// - `u` is made as the page makes it: the code is pasted into a global script
+//   `function u(t) { CODE }` (so anything after a `}` of the dweet's own runs once at load: the
+//   `...}{init}` idiom), then `src = (u+"").replace(/(function u\(t\) {|}$)/g, "")` and
+//   `u = new Function("t", src)`: sloppy, at global scope, by the realm's own Function, with the
+//   page's whitespace in its source text. When the code does not compile, the site's fallback
+//   (newCode's catch) applies: `u` becomes a function that throws that error, every frame.
 // - Math.random is seeded by evaluating src/js/prelude.js, the same file the Rust engine runs, in
 //   the dweet's realm and calling it with the seed before the first frame.
 // - Each frame runs the page's loop body in the realm:
@@ -74,6 +77,18 @@ const PAGE_GLOBALS =
   'var S = Math.sin, C = Math.cos, T = Math.tan;' +
   'function R(r,g,b,a) {\n  a = a === undefined ? 1 : a;\n  return "rgba("+(r|0)+","+(g|0)+","+(b|0)+","+a+")";\n}' +
   'var time = 0, frame = 0, FPS = 60;';
+
+/**
+ * The script the page is served with, around the dweet (dweet.html: `function u(t) {` on a line
+ * indented by 4, the code indented by 6, `}` indented by 4). Its whitespace is part of u's source
+ * text, which a few dweets read (`(u+1)[i]`, `fillText(u+'')`).
+ */
+export function pageTemplate(code) {
+  return '    function u(t) {\n      ' + code + '\n    }';
+}
+
+/** The page's next lines: u recompiled from its own source, minus the header and last brace. */
+const RECOMPILE = 'let src = (u + "").replace(/(function u\\(t\\) {|}$)/g, "");\nu = new Function("t", src);';
 
 /** The page's loop body, run in the dweet's realm on its globals (a dweet that sets frame moves it). */
 const LOOP_BODY = new vm.Script(
@@ -246,10 +261,15 @@ export class CorpusRunner {
     );
 
     try {
-      g.u = new g.Function('t', code);
+      // The page's own two steps, in the dweet's realm: the dweet is pasted into a global
+      // `function u(t) {...}` (so code after a `}` of its own, the `...}{P=[f=1]` idiom, runs once
+      // at load, before the first frame), and u is then recompiled from its source text.
+      vm.runInContext(pageTemplate(code), g, { filename: 'dweet-page', timeout: this.timeoutMs });
+      vm.runInContext(RECOMPILE, g, { filename: 'dweet-page' });
       this.loadError = null;
     } catch (e) {
-      // The site's fallback when new code does not compile: u throws that error every frame.
+      // Code that does not compile: the site's fallback (newCode's catch) makes u throw that
+      // error on every frame. (On a first page load the whole script fails and nothing is drawn.)
       this.loadError = e;
       g.u = vm.runInContext('(function (e) { return function u(t) { throw e; }; })', g)(e);
     }

@@ -57,12 +57,24 @@ test('implicit globals and u properties persist across frames, and never leak to
   assert.equal(typeof globalThis.k, 'undefined', 'a dweet global leaked into Node');
 });
 
-test('u is new Function("t", code) of the dweet realm, sloppy, at global scope', () => {
-  const r = run('u.src=u+"";u.sloppy=(function(){return this})()===globalThis;u.realm=u instanceof Function;with(x)fillStyle="red",fillRect(0,0,2,2)');
-  assert.equal(r.global.u.src, 'function anonymous(t\n) {\nu.src=u+"";u.sloppy=(function(){return this})()===globalThis;u.realm=u instanceof Function;with(x)fillStyle="red",fillRect(0,0,2,2)\n}');
+test('u is made as the page makes it: new Function("t", src) of the realm, sloppy, at global scope', () => {
+  const code = 'u.src=u+"";u.sloppy=(function(){return this})()===globalThis;u.realm=u instanceof Function;with(x)fillStyle="red",fillRect(0,0,2,2)';
+  const r = run(code);
+  // src is the page's `function u(t) {` template with its header and last brace cut: its
+  // whitespace (a newline, 6 spaces; a newline, 4 spaces) is in the source text dweets can read.
+  assert.equal(r.global.u.src, `function anonymous(t\n) {\n\n      ${code}\n    \n}`);
   assert.equal(r.global.u.sloppy, true);
   assert.equal(r.global.u.realm, true);
   assert.deepEqual(pixel(r, 1, 1), [255, 0, 0, 255], 'with(x) found the context members');
+});
+
+test('code after a closing brace of the dweet runs once at load, before the first frame (the }{ idiom)', () => {
+  const r = run('u.s=u.s||[];u.s.push(P.length);P.push(frame)}{P=[I=typeof x]', 3);
+  assert.equal(r.firstError, null);
+  assert.equal(r.global.I, 'object', 'the tail ran with the page globals in place');
+  assert.deepEqual(plain(r.global.u.s), [1, 2, 3]);
+  assert.deepEqual(plain(r.global.P), ['object', 1, 2, 3]);
+  assert.ok(!String(r.global.u).includes('P=['), 'u holds only the code before the brace');
 });
 
 test('an exception is recorded with its frame, and u goes on being called', () => {
