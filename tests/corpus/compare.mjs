@@ -86,7 +86,8 @@ function main() {
   const oursResults = existsSync(join(a.ours, 'results.json')) ? JSON.parse(readFileSync(join(a.ours, 'results.json'), 'utf8')) : null;
   const nodeRec = new Map((nodeResults?.dweets ?? []).map((r) => [r.id, r]));
   const oursRec = new Map((oursResults?.dweets ?? []).map((r) => [r.id, r]));
-  const ids = [...new Set([...node.keys(), ...nodeRec.keys()])].sort((p, q) => q - p);
+  // The dweets ours was asked to run (its results.json), else every dweet the Node side has.
+  const ids = (oursResults ? [...oursRec.keys()] : [...new Set([...node.keys(), ...nodeRec.keys()])]).sort((p, q) => q - p);
 
   const rows = [];
   const missing = [];

@@ -232,7 +232,7 @@ async function main() {
     all.push(...recs.filter((r) => !had.has(r.id)));
   }
   const summary = summarise(all);
-  const out = { frames: a.frames, seed: a.seed, png_frames: a.pngFrames, corpus: path, node: process.version, wall_s: Math.round((Date.now() - t0) / 100) / 10 + (earlier?.wall_s ?? 0), summary, dweets: all };
+  const out = { frames: a.frames, seed: a.seed, png_frames: a.pngFrames, corpus: path, node: process.version, wall_s: Math.round((Date.now() - t0) / 100 + (earlier?.wall_s ?? 0) * 10) / 10, summary, dweets: all };
   mkdirSync(a.out, { recursive: true });
   writeFileSync(resultsPath, JSON.stringify(out, null, 1) + '\n');
   const s = summary;
