@@ -25,6 +25,37 @@ pub trait Dweet {
     /// extra work before its next `frame` call. Headless runs never call it, so their output
     /// depends only on the frame number. Default: ignored.
     fn set_live_budget(&mut self, _budget: Option<Duration>) {}
+
+    /// Live mode only: a mouse event over the shown canvas, for dweets that assign handlers
+    /// (`c.onmousemove`, `onclick`); a handler may draw on `x`. Default: ignored.
+    fn pointer(&mut self, _event: &PointerEvent, _x: &mut Context) {}
+}
+
+/// What the mouse did, as [`Dweet::pointer`] receives it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PointerKind {
+    /// The pointer moved.
+    Move,
+    /// A button was pressed.
+    Down,
+    /// A button was released.
+    Up,
+}
+
+/// A mouse event: where it is within the shown 16:9 frame, in window pixels (the site's
+/// `clientX`/`clientY` are CSS pixels within its frame), and the buttons.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointerEvent {
+    /// Move, press or release.
+    pub kind: PointerKind,
+    /// Pixels from the frame's left edge.
+    pub x: f64,
+    /// Pixels from the frame's top edge.
+    pub y: f64,
+    /// The button pressed or released: 0 main, 1 middle, 2 secondary (as `MouseEvent.button`).
+    pub button: u8,
+    /// The buttons held, as `MouseEvent.buttons` (1 main, 2 secondary, 4 middle).
+    pub buttons: u8,
 }
 
 impl<F: FnMut(f64, &mut Context)> Dweet for F {

@@ -26,6 +26,8 @@ pub mod clock;
 pub mod color;
 pub mod display;
 pub mod dweet;
+#[cfg(feature = "js")]
+pub mod js;
 pub mod jsmath;
 pub mod metrics;
 pub mod photon;
@@ -42,6 +44,6 @@ pub mod dweets;
 
 pub use canvas::Context;
 pub use color::{Color, RColor, R};
-pub use dweet::{Dweet, C, S, T};
+pub use dweet::{Dweet, PointerEvent, PointerKind, C, S, T};
 pub use runner::Runner;
 pub use settings::Settings;

@@ -308,6 +308,14 @@ impl Runner {
         self.last_error.as_deref()
     }
 
+    /// Passes a mouse event to the dweet, which may draw on the canvas (window only).
+    pub fn pointer(&mut self, event: &crate::dweet::PointerEvent) {
+        let (dweet, x) = (&mut self.dweet, &mut self.x);
+        if let Err(e) = call_guarded(|| dweet.pointer(event, x)) {
+            self.errors.record(&e);
+        }
+    }
+
     /// Passes the live frame budget to the dweet (window only).
     pub fn set_live_budget(&mut self, budget: Option<Duration>) {
         self.dweet.set_live_budget(budget);

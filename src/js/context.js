@@ -1,0 +1,237 @@
+// The 2D context `x` and the canvas `c`, as the browser shapes them: methods on prototypes,
+// properties as getters and setters, so `with(x)` finds them all. Evaluated once per engine as
+// a function of the native table `N` (src/js/native.rs) and the helpers `H` (src/js/support.js);
+// returns `{ c, x }`. Every argument is converted as WebIDL does (numbers with `+v`, strings with
+// `String(v)`) before it reaches Rust, and too few arguments throw Chrome's TypeError.
+(function (N, H) {
+  "use strict";
+  var def = Object.defineProperty;
+  var need = H.need, missing = H.missing, domError = H.domError;
+  var ctxName = "CanvasRenderingContext2D";
+
+  function CanvasRenderingContext2D() {
+    throw new TypeError("Illegal constructor");
+  }
+  function HTMLCanvasElement() {
+    throw new TypeError("Illegal constructor");
+  }
+  var P = CanvasRenderingContext2D.prototype;
+  var CP = HTMLCanvasElement.prototype;
+  var X = Object.create(P);
+  var C = Object.create(CP);
+
+  function method(proto, name, f) {
+    def(proto, name, { value: f, writable: true, enumerable: true, configurable: true });
+  }
+  function accessor(proto, name, get, set) {
+    def(proto, name, { get: get, set: set, enumerable: true, configurable: true });
+  }
+  function own(o) {
+    if (o !== X) throw new TypeError("Illegal invocation");
+  }
+
+  // --- drawing -----------------------------------------------------------------------------
+  method(P, "fillRect", function fillRect(a, b, w, h) {
+    own(this); need(arguments, 4, "fillRect", ctxName);
+    N.fillRect(+a, +b, +w, +h);
+  });
+  method(P, "clearRect", function clearRect(a, b, w, h) {
+    own(this); need(arguments, 4, "clearRect", ctxName);
+    N.clearRect(+a, +b, +w, +h);
+  });
+  method(P, "strokeRect", function strokeRect(a, b, w, h) {
+    own(this); need(arguments, 4, "strokeRect", ctxName);
+    N.strokeRect(+a, +b, +w, +h);
+  });
+  method(P, "beginPath", function beginPath() { own(this); N.beginPath(); });
+  method(P, "closePath", function closePath() { own(this); N.closePath(); });
+  method(P, "moveTo", function moveTo(a, b) {
+    own(this); need(arguments, 2, "moveTo", ctxName);
+    N.moveTo(+a, +b);
+  });
+  method(P, "lineTo", function lineTo(a, b) {
+    own(this); need(arguments, 2, "lineTo", ctxName);
+    N.lineTo(+a, +b);
+  });
+  method(P, "rect", function rect(a, b, w, h) {
+    own(this); need(arguments, 4, "rect", ctxName);
+    N.rect(+a, +b, +w, +h);
+  });
+  method(P, "arc", function arc(a, b, r, a0, a1, ccw) {
+    own(this); need(arguments, 5, "arc", ctxName);
+    a = +a; b = +b; r = +r; a0 = +a0; a1 = +a1;
+    if (isFinite(a) && isFinite(b) && isFinite(r) && isFinite(a0) && isFinite(a1) && r < 0)
+      throw domError("IndexSizeError", "Failed to execute 'arc' on '" + ctxName +
+        "': The radius provided (" + r + ") is negative.");
+    N.arc(a, b, r, a0, a1, !!ccw);
+  });
+  method(P, "ellipse", function ellipse(a, b, rx, ry, rot, a0, a1, ccw) {
+    own(this); need(arguments, 7, "ellipse", ctxName);
+    a = +a; b = +b; rx = +rx; ry = +ry; rot = +rot; a0 = +a0; a1 = +a1;
+    if ([a, b, rx, ry, rot, a0, a1].every(isFinite) && (rx < 0 || ry < 0))
+      throw domError("IndexSizeError", "Failed to execute 'ellipse' on '" + ctxName +
+        "': The " + (rx < 0 ? "major-axis" : "minor-axis") + " radius provided (" +
+        (rx < 0 ? rx : ry) + ") is negative.");
+    N.ellipse(a, b, rx, ry, rot, a0, a1, ccw ? 1 : 0);
+  });
+  function fillRule(v, name) {
+    if (v === undefined) return "nonzero";
+    v = String(v);
+    if (v !== "nonzero" && v !== "evenodd")
+      throw new TypeError("Failed to execute '" + name + "' on '" + ctxName + "': The provided value '" +
+        v + "' is not a valid enum value of type CanvasFillRule.");
+    return v;
+  }
+  method(P, "fill", function fill(rule) {
+    own(this);
+    if (rule !== null && typeof rule === "object") missing("x.fill(Path2D)");
+    N.fill(fillRule(rule, "fill"));
+  });
+  method(P, "stroke", function stroke(path) {
+    own(this);
+    if (path !== undefined) missing("x.stroke(Path2D)");
+    N.stroke();
+  });
+
+  // --- state and transforms ------------------------------------------------------------------
+  method(P, "save", function save() { own(this); N.save(); });
+  method(P, "restore", function restore() { own(this); N.restore(); });
+  method(P, "reset", function reset() { own(this); N.setWidth(N.width()); });
+  method(P, "translate", function translate(a, b) {
+    own(this); need(arguments, 2, "translate", ctxName);
+    N.translate(+a, +b);
+  });
+  method(P, "scale", function scale(a, b) {
+    own(this); need(arguments, 2, "scale", ctxName);
+    N.scale(+a, +b);
+  });
+  method(P, "rotate", function rotate(a) {
+    own(this); need(arguments, 1, "rotate", ctxName);
+    N.rotate(+a);
+  });
+  method(P, "transform", function transform(a, b, c, d, e, f) {
+    own(this); need(arguments, 6, "transform", ctxName);
+    N.transform(+a, +b, +c, +d, +e, +f);
+  });
+  method(P, "setTransform", function setTransform(a, b, c, d, e, f) {
+    own(this);
+    if (arguments.length === 0) return N.resetTransform();
+    if (arguments.length < 6) missing("x.setTransform(DOMMatrix)");
+    N.setTransform(+a, +b, +c, +d, +e, +f);
+  });
+  method(P, "resetTransform", function resetTransform() { own(this); N.resetTransform(); });
+  method(P, "isContextLost", function isContextLost() { own(this); return false; });
+  method(P, "getLineDash", function getLineDash() { own(this); return []; });
+  method(P, "setLineDash", function setLineDash(v) {
+    own(this); need(arguments, 1, "setLineDash", ctxName);
+    if (v && v.length > 0) missing("x.setLineDash");
+  });
+
+  // --- images --------------------------------------------------------------------------------
+  method(P, "drawImage", function drawImage(img, a, b, cc, d, e, f, g, h) {
+    own(this); need(arguments, 3, "drawImage", ctxName);
+    if (img !== C) {
+      if (img !== null && typeof img === "object" && !(img instanceof H.ImageData))
+        missing("x.drawImage(image other than c)");
+      throw new TypeError("Failed to execute 'drawImage' on '" + ctxName +
+        "': The provided value is not of type '(CSSImageValue or HTMLCanvasElement or HTMLImageElement or " +
+        "HTMLVideoElement or ImageBitmap or OffscreenCanvas or SVGImageElement or VideoFrame)'.");
+    }
+    var n = arguments.length;
+    if (n === 3) N.drawImage3(+a, +b);
+    else if (n === 5) N.drawImage5(+a, +b, +cc, +d);
+    else if (n === 9) N.drawImage9(+a, +b, +cc, +d, +e, +f, +g, +h);
+    else throw new TypeError("Failed to execute 'drawImage' on '" + ctxName +
+      "': Valid arities are: [3, 5, 9], but " + n + " arguments provided.");
+  });
+  method(P, "createImageData", function createImageData(a, b) {
+    own(this); need(arguments, 1, "createImageData", ctxName);
+    if (a instanceof H.ImageData) return new H.ImageData(a.width, a.height);
+    need(arguments, 2, "createImageData", ctxName);
+    var w = Math.abs(+a | 0), h = Math.abs(+b | 0);
+    if (w === 0) throw domError("IndexSizeError", "Failed to execute 'createImageData' on '" + ctxName + "': The source width is 0.");
+    if (h === 0) throw domError("IndexSizeError", "Failed to execute 'createImageData' on '" + ctxName + "': The source height is 0.");
+    return new H.ImageData(w, h);
+  });
+  method(P, "getImageData", function getImageData(sx, sy, sw, sh) {
+    own(this); need(arguments, 4, "getImageData", ctxName);
+    sx = +sx; sy = +sy; sw = +sw; sh = +sh;
+    var w = Math.abs(sw | 0), h = Math.abs(sh | 0);
+    if (w === 0) throw domError("IndexSizeError", "Failed to execute 'getImageData' on '" + ctxName + "': The source width is 0.");
+    if (h === 0) throw domError("IndexSizeError", "Failed to execute 'getImageData' on '" + ctxName + "': The source height is 0.");
+    var data = N.getImageData(sx, sy, sw, sh);
+    if (data === null) throw new RangeError("Out of memory at ImageData creation");
+    return H.wrapImageData(data, w, h);
+  });
+  method(P, "putImageData", function putImageData(d, dx, dy) {
+    own(this); need(arguments, 3, "putImageData", ctxName);
+    if (!(d instanceof H.ImageData))
+      throw new TypeError("Failed to execute 'putImageData' on '" + ctxName + "': parameter 1 is not of type 'ImageData'.");
+    if (arguments.length > 3) missing("x.putImageData(dirty rectangle)");
+    N.putImageData(d.data, d.width, d.height, +dx, +dy);
+  });
+
+  // --- properties ----------------------------------------------------------------------------
+  accessor(P, "canvas", function () { return C; }, undefined);
+  accessor(P, "fillStyle", function () { return N.getStr("fillStyle"); },
+    function (v) { N.setFillStyle(H.styleString(v, "fillStyle")); });
+  accessor(P, "strokeStyle", function () { return N.getStr("strokeStyle"); },
+    function (v) { N.setStrokeStyle(H.styleString(v, "strokeStyle")); });
+  accessor(P, "globalAlpha", function () { return N.getNum("globalAlpha"); },
+    function (v) { N.setGlobalAlpha(+v); });
+  accessor(P, "globalCompositeOperation", function () { return N.getStr("globalCompositeOperation"); },
+    function (v) { N.setComposite(String(v)); });
+  accessor(P, "lineWidth", function () { return N.getNum("lineWidth"); },
+    function (v) { N.setLineWidth(+v); });
+  accessor(P, "lineCap", function () { return N.getStr("lineCap"); },
+    function (v) { N.setLineCap(String(v)); });
+  accessor(P, "lineJoin", function () { return N.getStr("lineJoin"); },
+    function (v) { N.setLineJoin(String(v)); });
+  accessor(P, "miterLimit", function () { return N.getNum("miterLimit"); },
+    function (v) { N.setMiterLimit(+v); });
+  accessor(P, "imageSmoothingEnabled", function () { return N.getNum("imageSmoothingEnabled") !== 0; },
+    function (v) { N.setSmoothing(!!v); });
+
+  // Properties the Rust context does not have yet: reading gives the browser's default;
+  // setting another value records the missing API and throws (see H.missing).
+  var unbound = {
+    shadowBlur: 0, shadowColor: "rgba(0, 0, 0, 0)", shadowOffsetX: 0, shadowOffsetY: 0,
+    filter: "none", font: "10px sans-serif", textAlign: "start", textBaseline: "alphabetic",
+    direction: "inherit", lineDashOffset: 0, imageSmoothingQuality: "low", letterSpacing: "0px",
+    wordSpacing: "0px", fontKerning: "auto", fontStretch: "normal", fontVariantCaps: "normal",
+    textRendering: "auto",
+  };
+  Object.keys(unbound).forEach(function (k) {
+    var d = unbound[k];
+    accessor(P, k, function () { return d; }, function (v) {
+      var same = typeof d === "number" ? +v === d : String(v) === d;
+      if (!same) missing("x." + k);
+    });
+  });
+  ["createLinearGradient", "createRadialGradient", "createConicGradient", "createPattern", "clip",
+    "isPointInPath", "isPointInStroke", "fillText", "strokeText", "measureText", "quadraticCurveTo",
+    "bezierCurveTo", "arcTo", "roundRect", "getTransform", "drawFocusIfNeeded",
+    "getContextAttributes"].forEach(function (k) {
+    method(P, k, function () { missing("x." + k); });
+  });
+
+  // --- the canvas element c ------------------------------------------------------------------
+  accessor(CP, "width", function () { return N.width(); }, function (v) { N.setWidth(+v); });
+  accessor(CP, "height", function () { return N.height(); }, function (v) { N.setHeight(+v); });
+  var style = H.makeStyle(N);
+  accessor(CP, "style", function () { return style.proxy; }, function (v) { style.setText(String(v)); });
+  method(CP, "getContext", function getContext(type) {
+    need(arguments, 1, "getContext", "HTMLCanvasElement");
+    return String(type) === "2d" ? X : null;
+  });
+  ["toDataURL", "toBlob", "getBoundingClientRect", "requestFullscreen", "requestPointerLock",
+    "captureStream", "transferControlToOffscreen", "appendChild", "remove"].forEach(function (k) {
+    method(CP, k, function () { missing("c." + k); });
+  });
+  H.events.install(CP, C);
+  ["onclick", "onmousemove", "onmousedown", "onmouseup", "onpointermove", "onpointerdown",
+    "onpointerup", "ondblclick", "onwheel", "onkeydown", "onkeyup", "ontouchstart", "ontouchmove",
+    "ontouchend"].forEach(function (k) { C[k] = null; });
+
+  return { c: C, x: X, CanvasRenderingContext2D: CanvasRenderingContext2D, HTMLCanvasElement: HTMLCanvasElement };
+})

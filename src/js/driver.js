@@ -1,0 +1,104 @@
+// The page around a dweet, as dwitter.net's dweet.html sets it up: the globals `c`, `x`, `S`,
+// `C`, `T`, `R`, `time`, `frame` (all plain writable globals), a few browser globals, stubs
+// that name the browser APIs dweet lacks, and the three entry points Rust calls:
+// `compile(code)`, `step(t, frame)` and `pointer(type, props)`. Evaluated once per engine as a
+// function of `N`, `H` and the `{ c, x, ... }` from context.js; returns the entry points.
+(function (N, H, B) {
+  "use strict";
+  var G = globalThis;
+  var def = Object.defineProperty;
+
+  G.c = B.c;
+  G.x = B.x;
+  G.S = Math.sin;
+  G.C = Math.cos;
+  G.T = Math.tan;
+  G.R = function R(r, g, b, a) {
+    a = a === undefined ? 1 : a;
+    return "rgba(" + (r | 0) + "," + (g | 0) + "," + (b | 0) + "," + a + ")";
+  };
+  G.time = 0;
+  G.frame = 0;
+  G.FPS = 60;
+  G.window = G;
+  G.self = G;
+  G.ImageData = H.ImageData;
+  G.DOMException = H.DOMException;
+  G.CanvasRenderingContext2D = B.CanvasRenderingContext2D;
+  G.HTMLCanvasElement = B.HTMLCanvasElement;
+  var noop = function () {};
+  G.console = { log: noop, info: noop, warn: noop, error: noop, debug: noop, clear: noop, table: noop };
+  H.events.install(G);
+  ["onclick", "onmousemove", "onmousedown", "onmouseup", "onpointermove", "onpointerdown",
+    "onpointerup", "ondblclick", "onwheel", "onkeydown", "onkeyup"].forEach(function (k) { G[k] = null; });
+
+  // Browser globals dweet lacks. Reading an object stub, or calling a function stub, records it
+  // and throws MissingApiError; assigning the name makes it an ordinary global, as a dweet's
+  // own variable of that name would be.
+  function stubObject(name) {
+    def(G, name, {
+      get: function () { H.missing(name); },
+      set: function (v) { def(G, name, { value: v, writable: true, enumerable: true, configurable: true }); },
+      enumerable: false, configurable: true,
+    });
+  }
+  function stubFunction(name) {
+    G[name] = function () { H.missing(name); };
+  }
+  ["document", "performance", "navigator", "location", "speechSynthesis", "localStorage",
+    "screen", "history", "crypto"].forEach(stubObject);
+  ["Image", "Audio", "AudioContext", "webkitAudioContext", "Path2D", "OffscreenCanvas", "DOMMatrix",
+    "requestAnimationFrame", "cancelAnimationFrame", "setTimeout", "setInterval", "clearTimeout",
+    "clearInterval", "fetch", "createImageBitmap", "Blob", "alert", "btoa", "atob", "FontFace",
+    "SpeechSynthesisUtterance", "MediaRecorder", "WebSocket", "Worker", "XMLHttpRequest",
+    "matchMedia", "getComputedStyle", "prompt", "confirm", "open"].forEach(stubFunction);
+
+  // new Function("t", code) in sloppy mode at global scope; on a syntax error the site's other
+  // form, the body inside `function u(t) {...}` evaluated at global scope. If both fail, `u`
+  // throws the error on every call, as the site's editor does. Returns null or the error text.
+  function compile(code) {
+    try {
+      G.u = new Function("t", code);
+      return null;
+    } catch (e) {
+      try {
+        (0, eval)("function u(t) {\n" + code + "\n}");
+        if (typeof G.u !== "function") throw e;
+        return null;
+      } catch (e2) {
+        G.u = function (t) { throw e2; };
+        return H.describe(e2)[1];
+      }
+    }
+  }
+
+  // One frame: sets `frame` and `time` as the site's loop does, then calls the global `u`.
+  // Returns null, or [kind, String(e)] for an exception ("missing" or "exception").
+  function step(t, f) {
+    G.frame = f;
+    G.time = t;
+    try {
+      G.u(t);
+      return null;
+    } catch (e) {
+      return H.describe(e);
+    }
+  }
+
+  // A mouse event delivered to the canvas's handlers, then the window's. Returns null or the
+  // first handler exception's text.
+  function pointer(type, p) {
+    var ev = {
+      type: type, target: B.c, srcElement: B.c, bubbles: true, cancelable: true, isTrusted: true,
+      clientX: p.x, clientY: p.y, x: p.x, y: p.y, pageX: p.x, pageY: p.y, offsetX: p.x, offsetY: p.y,
+      layerX: p.x, layerY: p.y, screenX: p.x, screenY: p.y, movementX: p.dx, movementY: p.dy,
+      button: p.button, buttons: p.buttons, which: p.button + 1, detail: type === "click" ? 1 : 0,
+      pointerId: 1, pointerType: "mouse", isPrimary: true, timeStamp: p.time,
+      altKey: false, ctrlKey: false, metaKey: false, shiftKey: false,
+      preventDefault: function () {}, stopPropagation: function () {}, stopImmediatePropagation: function () {},
+    };
+    return H.events.dispatch([B.c, G], type, ev);
+  }
+
+  return { compile: compile, step: step, pointer: pointer };
+})

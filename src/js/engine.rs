@@ -1,0 +1,274 @@
+//! The QuickJS-NG engine behind a JavaScript dweet: one runtime and context per dweet, the
+//! bindings evaluated into it, Math.random seeded, and the time limit.
+//!
+//! Setup, in order: the helpers (support.js), the context and canvas bindings (context.js), the
+//! page's globals and entry points (driver.js), then the seeded `Math.random` (prelude.js,
+//! called with the seed). The dweet's own code is compiled later, on the first frame, with the
+//! canvas in place, since the site's fallback form can run code at compile time.
+//!
+//! The time limit is QuickJS's interrupt handler: it is polled while JavaScript runs, and once
+//! the deadline of the current call has passed it interrupts the call with an exception that no
+//! `try` in the dweet can catch.
+
+use super::host::HostRef;
+use rquickjs::{context::EvalOptions, Context, Ctx, Function, Object, Persistent, Runtime, Value};
+use std::cell::Cell;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+const SUPPORT_JS: &str = include_str!("support.js");
+const CONTEXT_JS: &str = include_str!("context.js");
+const DRIVER_JS: &str = include_str!("driver.js");
+/// The seeded `Math.random` (mulberry32), shared with the Node comparison harness.
+pub const PRELUDE_JS: &str = include_str!("prelude.js");
+
+/// The most memory the dweet's JavaScript may allocate; past it, allocations throw.
+pub const MEMORY_LIMIT: usize = 2 << 30;
+
+/// The most native stack the dweet's JavaScript may use; deeper recursion throws RangeError.
+pub const STACK_LIMIT: usize = 1 << 20;
+
+/// What one call into JavaScript ended with.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// It returned normally.
+    Clean,
+    /// It threw: `String(e)`, and whether it was a missing-API error.
+    Threw {
+        /// The text the site shows.
+        message: String,
+        /// A MissingApiError from a stub.
+        missing: bool,
+    },
+    /// The deadline passed and the call was interrupted.
+    TimedOut,
+}
+
+/// The engine: runtime, context and the entry points of driver.js.
+pub struct Engine {
+    // Dropped before the context and runtime they live in.
+    compile: Persistent<Function<'static>>,
+    step: Persistent<Function<'static>>,
+    pointer: Persistent<Function<'static>>,
+    context: Context,
+    _runtime: Runtime,
+    deadline: Rc<Cell<Option<Instant>>>,
+    interrupted: Rc<Cell<bool>>,
+}
+
+impl std::fmt::Debug for Engine {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Engine").finish_non_exhaustive()
+    }
+}
+
+fn sloppy() -> EvalOptions {
+    let mut o = EvalOptions::default();
+    o.global = true;
+    o.strict = false;
+    o
+}
+
+/// The text of a caught exception value: `String(e)`, as the site shows it.
+fn text_of<'js>(ctx: &Ctx<'js>, v: Value<'js>) -> String {
+    use rquickjs::FromJs;
+    match rquickjs::Coerced::<String>::from_js(ctx, v) {
+        Ok(s) => s.0,
+        Err(_) => {
+            let _ = ctx.catch();
+            "Uncaught exception (its String() threw)".into()
+        }
+    }
+}
+
+impl Engine {
+    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed`.
+    pub fn new(host: &HostRef, seed: u32) -> anyhow::Result<Engine> {
+        let runtime = Runtime::new().map_err(|e| anyhow::anyhow!("starting QuickJS: {e}"))?;
+        runtime.set_memory_limit(MEMORY_LIMIT);
+        runtime.set_max_stack_size(STACK_LIMIT);
+        let deadline: Rc<Cell<Option<Instant>>> = Rc::new(Cell::new(None));
+        let interrupted = Rc::new(Cell::new(false));
+        {
+            let (deadline, interrupted) = (deadline.clone(), interrupted.clone());
+            runtime.set_interrupt_handler(Some(Box::new(move || {
+                let over = deadline.get().is_some_and(|d| Instant::now() >= d);
+                if over {
+                    interrupted.set(true);
+                }
+                over
+            })));
+        }
+        let context =
+            Context::full(&runtime).map_err(|e| anyhow::anyhow!("starting QuickJS: {e}"))?;
+        let (compile, step, pointer) = context
+            .with(|ctx| -> rquickjs::Result<_> {
+                let fail = |ctx: &Ctx<'_>, e: rquickjs::Error| {
+                    if matches!(e, rquickjs::Error::Exception) {
+                        let v = ctx.catch();
+                        rquickjs::Error::new_from_js_message("script", "bindings", text_of(ctx, v))
+                    } else {
+                        e
+                    }
+                };
+                let run = |src: &str| -> rquickjs::Result<Function<'_>> {
+                    ctx.eval_with_options(src, sloppy())
+                        .map_err(|e| fail(&ctx, e))
+                };
+                let native = super::native::table(&ctx, host)?;
+                let helpers: Object = run(SUPPORT_JS)?
+                    .call((native.clone(),))
+                    .map_err(|e| fail(&ctx, e))?;
+                let bound: Object = run(CONTEXT_JS)?
+                    .call((native.clone(), helpers.clone()))
+                    .map_err(|e| fail(&ctx, e))?;
+                let entry: Object = run(DRIVER_JS)?
+                    .call((native, helpers, bound))
+                    .map_err(|e| fail(&ctx, e))?;
+                run(PRELUDE_JS)?
+                    .call::<_, ()>((seed,))
+                    .map_err(|e| fail(&ctx, e))?;
+                let get = |k: &str| -> rquickjs::Result<Persistent<Function<'static>>> {
+                    let f: Function = entry.get(k)?;
+                    Ok(Persistent::save(&ctx, f))
+                };
+                Ok((get("compile")?, get("step")?, get("pointer")?))
+            })
+            .map_err(|e| anyhow::anyhow!("setting up the dweet's JavaScript globals: {e}"))?;
+        Ok(Engine {
+            compile,
+            step,
+            pointer,
+            context,
+            _runtime: runtime,
+            deadline,
+            interrupted,
+        })
+    }
+
+    /// Runs `f` in the context with the deadline `limit` from now, and classifies the result.
+    fn call(
+        &self,
+        limit: Duration,
+        f: impl for<'js> FnOnce(&Ctx<'js>) -> rquickjs::Result<Value<'js>>,
+    ) -> (Outcome, Option<String>) {
+        self.interrupted.set(false);
+        self.deadline.set(Instant::now().checked_add(limit));
+        let r = self.context.with(|ctx| match f(&ctx) {
+            Ok(v) => (Outcome::Clean, value_result(&v)),
+            Err(rquickjs::Error::Exception) => {
+                let v = ctx.catch();
+                if self.interrupted.get() {
+                    (Outcome::TimedOut, None)
+                } else {
+                    (
+                        Outcome::Threw {
+                            message: text_of(&ctx, v),
+                            missing: false,
+                        },
+                        None,
+                    )
+                }
+            }
+            Err(e) => (
+                Outcome::Threw {
+                    message: format!("InternalError: {e}"),
+                    missing: false,
+                },
+                None,
+            ),
+        });
+        self.deadline.set(None);
+        r
+    }
+
+    /// Compiles the dweet as the site does; `Some(text)` is the syntax error, which `u` then
+    /// throws on every call.
+    pub fn compile(&self, code: &str, limit: Duration) -> Result<Option<String>, Outcome> {
+        let (o, v) = self.call(limit, |ctx| {
+            let f = self.compile.clone().restore(ctx)?;
+            f.call((code,))
+        });
+        match o {
+            Outcome::Clean => Ok(v),
+            other => Err(other),
+        }
+    }
+
+    /// Calls `u(t)` with the global `frame` set to `frame`.
+    pub fn step(&self, t: f64, frame: u64, limit: Duration) -> Outcome {
+        let (o, v) = self.call(limit, |ctx| {
+            let f = self.step.clone().restore(ctx)?;
+            f.call((t, frame as f64))
+        });
+        match (o, v) {
+            (Outcome::Clean, Some(kind_text)) => parse_threw(&kind_text),
+            (o, _) => o,
+        }
+    }
+
+    /// Delivers a mouse event of `type` to the handlers; `props` as driver.js's `pointer` takes.
+    pub fn pointer(&self, kind: &str, p: &PointerProps, limit: Duration) -> Outcome {
+        let (o, v) = self.call(limit, |ctx| {
+            let f = self.pointer.clone().restore(ctx)?;
+            let o = Object::new(ctx.clone())?;
+            o.set("x", p.x)?;
+            o.set("y", p.y)?;
+            o.set("dx", p.dx)?;
+            o.set("dy", p.dy)?;
+            o.set("button", p.button)?;
+            o.set("buttons", p.buttons)?;
+            o.set("time", p.time)?;
+            f.call((kind, o))
+        });
+        match (o, v) {
+            (Outcome::Clean, Some(text)) => Outcome::Threw {
+                message: text,
+                missing: false,
+            },
+            (o, _) => o,
+        }
+    }
+}
+
+/// The numbers of a mouse event as driver.js reads them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PointerProps {
+    /// Position.
+    pub x: f64,
+    /// Position.
+    pub y: f64,
+    /// Movement since the last event.
+    pub dx: f64,
+    /// Movement since the last event.
+    pub dy: f64,
+    /// The button that changed (0 main).
+    pub button: i32,
+    /// Buttons held, as a bit mask.
+    pub buttons: i32,
+    /// Milliseconds since the dweet started.
+    pub time: f64,
+}
+
+/// A non-null result of step(): `[kind, text]` joined as `kind\ntext` by value_result.
+fn parse_threw(s: &str) -> Outcome {
+    let (kind, text) = s.split_once('\n').unwrap_or(("exception", s));
+    Outcome::Threw {
+        message: text.to_string(),
+        missing: kind == "missing",
+    }
+}
+
+/// A returned value as text: null/undefined → None; `[kind, text]` → `kind\ntext`; a string →
+/// itself.
+fn value_result(v: &Value<'_>) -> Option<String> {
+    if v.is_null() || v.is_undefined() {
+        return None;
+    }
+    if let Some(a) = v.as_array() {
+        let kind: String = a.get(0).unwrap_or_default();
+        let text: String = a.get(1).unwrap_or_default();
+        return Some(format!("{kind}\n{text}"));
+    }
+    v.as_string().and_then(|s| s.to_string().ok())
+}

@@ -1,0 +1,232 @@
+//! Real dweets: their JavaScript run in an embedded QuickJS-NG engine (rquickjs), drawing on
+//! the same [`Context`] as the Rust ports. Behind the cargo feature `js`.
+//!
+//! [`JsDweet`] runs a dweet as dwitter.net's page does (`/work/shared/dwitter-runtime.md`):
+//! - the body is compiled as `new Function("t", code)`, sloppy, at global scope; if that is a
+//!   syntax error, as `function u(t) {\ncode\n}` evaluated at global scope (the site's editor
+//!   form); if that fails too, the error is shown on every frame and the canvas is left alone;
+//! - the globals `c`, `x`, `S`, `C`, `T`, `R`, `u`, `time`, `frame` are plain writable globals;
+//!   implicit globals and properties on `u` persist across frames; `frame` is n+1 in call n;
+//! - `x` and `c` are objects whose prototypes carry the methods, getters and setters (so
+//!   `with(x)` finds them), converting arguments as WebIDL does before calling the
+//!   [`Context`] method of the same name (see context.js and [`native`]);
+//! - `Math.random` is mulberry32 seeded with [`JsOptions::seed`] (default 0) before the dweet
+//!   runs (prelude.js, the same file the Node harness installs), so runs are deterministic;
+//! - an exception in `u` is kept as [`JsDweet::last_error`] and shown as the status; the next
+//!   frame runs as usual, and a clean frame clears it;
+//! - a call longer than [`JsOptions::frame_limit`] (4.1 s, the site's) is interrupted, and the
+//!   dweet is paused for good with the site's message [`TIMED_OUT`]: later frames do not call
+//!   `u`;
+//! - browser APIs this runtime lacks (gradients, text, shadows, `document`, `Image`, ...) are
+//!   stubs that record their name ([`JsDweet::missing_apis`]) and throw a `MissingApiError`.
+//!
+//! Nothing a dweet does can panic the host: every failure is a [`JsError`].
+
+mod engine;
+mod error;
+mod host;
+pub mod native;
+
+pub use engine::PRELUDE_JS;
+pub use error::{JsError, JsErrorKind};
+
+use crate::canvas::Context;
+use crate::dweet::{Dweet, PointerEvent, PointerKind};
+use engine::{Engine, Outcome, PointerProps};
+use host::HostRef;
+use std::time::{Duration, Instant};
+
+/// The site's message for a frame over the time limit.
+pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
+
+/// How to run a JavaScript dweet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct JsOptions {
+    /// The `Math.random` seed (mulberry32). Default 0.
+    pub seed: u32,
+    /// The longest a call of `u` may run before it is interrupted. Default: the site's 4.1 s.
+    pub frame_limit: Duration,
+}
+
+impl Default for JsOptions {
+    fn default() -> Self {
+        JsOptions {
+            seed: 0,
+            frame_limit: crate::runner::FRAME_LIMIT,
+        }
+    }
+}
+
+/// A dweet's JavaScript, run in its own QuickJS-NG engine.
+#[derive(Debug)]
+pub struct JsDweet {
+    code: String,
+    opts: JsOptions,
+    host: HostRef,
+    engine: Engine,
+    compiled: bool,
+    syntax_error: Option<String>,
+    last_error: Option<JsError>,
+    timed_out: bool,
+    started: Instant,
+    last_pointer: Option<(f64, f64)>,
+}
+
+impl JsDweet {
+    /// An engine for `code`. Errs only if the engine cannot start; a syntax error in `code` is
+    /// reported on every frame, as the site does.
+    pub fn new(code: &str, opts: JsOptions) -> anyhow::Result<JsDweet> {
+        let host = host::Host::new_ref();
+        let engine = Engine::new(&host, opts.seed)?;
+        Ok(JsDweet {
+            code: code.to_string(),
+            opts,
+            host,
+            engine,
+            compiled: false,
+            syntax_error: None,
+            last_error: None,
+            timed_out: false,
+            started: Instant::now(),
+            last_pointer: None,
+        })
+    }
+
+    /// The last frame's error; `None` after a clean frame.
+    pub fn last_error(&self) -> Option<&JsError> {
+        self.last_error.as_ref()
+    }
+
+    /// The browser APIs the dweet touched that this runtime lacks, by name (`x.fillText`,
+    /// `document`), sorted.
+    pub fn missing_apis(&self) -> Vec<String> {
+        self.host.borrow().missing.keys().cloned().collect()
+    }
+
+    /// True once a frame ran past the limit; the dweet is then paused.
+    pub fn timed_out(&self) -> bool {
+        self.timed_out
+    }
+
+    /// The syntax error of the code, once the first frame has compiled it.
+    pub fn syntax_error(&self) -> Option<&str> {
+        self.syntax_error.as_deref()
+    }
+
+    fn classify(&mut self, o: Outcome) -> Option<JsError> {
+        let missing_now = std::mem::take(&mut self.host.borrow_mut().missing_now);
+        match o {
+            Outcome::Clean => None,
+            Outcome::TimedOut => {
+                self.timed_out = true;
+                Some(JsError::new(JsErrorKind::Timeout, TIMED_OUT))
+            }
+            Outcome::Threw { message, missing } => {
+                let kind = if self.syntax_error.is_some() {
+                    JsErrorKind::Syntax
+                } else if missing || missing_now {
+                    JsErrorKind::MissingApi
+                } else {
+                    JsErrorKind::Exception
+                };
+                Some(JsError::new(kind, message))
+            }
+        }
+    }
+
+    /// Compiles on the first frame (with the canvas in place); false if that timed out.
+    fn ensure_compiled(&mut self) -> bool {
+        if self.compiled {
+            return true;
+        }
+        self.compiled = true;
+        match self.engine.compile(&self.code, self.opts.frame_limit) {
+            Ok(err) => {
+                self.syntax_error = err;
+                true
+            }
+            Err(o) => {
+                self.last_error = self.classify(o);
+                false
+            }
+        }
+    }
+
+    /// Delivers a mouse event to the dweet's handlers (`c.onmousemove`, `onclick`, listeners
+    /// added with `addEventListener`), drawing on `x`. A button release also sends `click`.
+    /// A handler's exception is not shown, as the browser only logs it; a handler past the time
+    /// limit pauses the dweet like a frame.
+    pub fn pointer_event(&mut self, ev: &PointerEvent, x: &mut Context) {
+        if self.timed_out {
+            return;
+        }
+        let (dx, dy) = match self.last_pointer {
+            Some((px, py)) => (ev.x - px, ev.y - py),
+            None => (0.0, 0.0),
+        };
+        self.last_pointer = Some((ev.x, ev.y));
+        let p = PointerProps {
+            x: ev.x,
+            y: ev.y,
+            dx,
+            dy,
+            button: ev.button as i32,
+            buttons: ev.buttons as i32,
+            time: self.started.elapsed().as_secs_f64() * 1000.0,
+        };
+        let types: &[&str] = match ev.kind {
+            PointerKind::Move => &["pointermove", "mousemove"],
+            PointerKind::Down => &["pointerdown", "mousedown"],
+            PointerKind::Up if ev.button == 0 => &["pointerup", "mouseup", "click"],
+            PointerKind::Up => &["pointerup", "mouseup"],
+        };
+        let (host, engine, limit) = (self.host.clone(), &self.engine, self.opts.frame_limit);
+        let outcome = host::with_canvas(&host, x, || {
+            for ty in types {
+                if let o @ Outcome::TimedOut = engine.pointer(ty, &p, limit) {
+                    return o;
+                }
+            }
+            Outcome::Clean
+        });
+        if outcome == Outcome::TimedOut {
+            self.last_error = self.classify(outcome);
+        } else {
+            self.host.borrow_mut().missing_now = false;
+        }
+    }
+}
+
+impl Dweet for JsDweet {
+    fn frame(&mut self, t: f64, x: &mut Context) {
+        if self.timed_out {
+            return; // paused, as the site pauses a dweet that timed out
+        }
+        let host = self.host.clone();
+        let outcome = host::with_canvas(&host, x, || {
+            if !self.ensure_compiled() {
+                return None;
+            }
+            Some(
+                self.engine
+                    .step(t, x_frame(&self.host), self.opts.frame_limit),
+            )
+        });
+        if let Some(o) = outcome {
+            self.last_error = self.classify(o);
+        }
+    }
+
+    fn status(&self) -> Option<String> {
+        self.last_error.as_ref().map(|e| e.message.clone())
+    }
+
+    fn pointer(&mut self, ev: &PointerEvent, x: &mut Context) {
+        self.pointer_event(ev, x);
+    }
+}
+
+/// The global `frame` for this call, as the runner set it on the context.
+fn x_frame(host: &HostRef) -> u64 {
+    host.borrow().x.frame()
+}

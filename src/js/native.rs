@@ -1,0 +1,234 @@
+//! The native table `N`: one Rust function per canvas operation, called by the JavaScript
+//! bindings (context.js) after they have converted the arguments as WebIDL does. So every
+//! argument here is already a number, a string or a boolean, and each function is a direct
+//! call of the [`Context`](crate::Context) method of the same name.
+
+use super::host::HostRef;
+use crate::canvas::{FillRule, ImageData, LineCap, LineJoin};
+use crate::color::Color;
+use rquickjs::function::Rest;
+use rquickjs::{Ctx, Function, Object, Result, TypedArray, U8Clamped};
+
+/// Builds the native table for `host`.
+pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
+    let n = Object::new(ctx.clone())?;
+    macro_rules! f {
+        ($name:literal, |$x:ident $(, $a:ident : $t:ty)*| $body:expr) => {{
+            let h = host.clone();
+            n.set(
+                $name,
+                Function::new(ctx.clone(), move |$($a: $t),*| {
+                    let mut guard = h.borrow_mut();
+                    let $x = &mut guard.x;
+                    $body
+                })?,
+            )?;
+        }};
+    }
+    f!("fillRect", |x, a: f64, b: f64, w: f64, hh: f64| x
+        .fill_rect(a, b, w, hh));
+    f!("clearRect", |x, a: f64, b: f64, w: f64, hh: f64| x
+        .clear_rect(a, b, w, hh));
+    f!("strokeRect", |x, a: f64, b: f64, w: f64, hh: f64| x
+        .stroke_rect(a, b, w, hh));
+    f!("beginPath", |x| x.begin_path());
+    f!("closePath", |x| x.close_path());
+    f!("moveTo", |x, a: f64, b: f64| x.move_to(a, b));
+    f!("lineTo", |x, a: f64, b: f64| x.line_to(a, b));
+    f!("rect", |x, a: f64, b: f64, w: f64, hh: f64| x
+        .rect(a, b, w, hh));
+    f!("arc", |x,
+               a: f64,
+               b: f64,
+               r: f64,
+               a0: f64,
+               a1: f64,
+               ccw: bool| x.arc(a, b, r, a0, a1, ccw));
+    // Eight arguments: passed as a list (the last is the anticlockwise flag, 0 or 1).
+    f!(
+        "ellipse",
+        |x, v: Rest<f64>| if let [a, b, rx, ry, rot, a0, a1, ccw] = v.0[..] {
+            x.ellipse(a, b, rx, ry, rot, a0, a1, ccw != 0.0)
+        }
+    );
+    f!("fill", |x, rule: String| x.fill_with(
+        if rule == "evenodd" {
+            FillRule::EvenOdd
+        } else {
+            FillRule::NonZero
+        }
+    ));
+    f!("stroke", |x| x.stroke());
+    f!("save", |x| x.save());
+    f!("restore", |x| x.restore());
+    f!("translate", |x, a: f64, b: f64| x.translate(a, b));
+    f!("scale", |x, a: f64, b: f64| x.scale(a, b));
+    f!("rotate", |x, a: f64| x.rotate(a));
+    f!("transform", |x,
+                     a: f64,
+                     b: f64,
+                     c: f64,
+                     d: f64,
+                     e: f64,
+                     g: f64| x
+        .transform(a, b, c, d, e, g));
+    f!("setTransform", |x,
+                        a: f64,
+                        b: f64,
+                        c: f64,
+                        d: f64,
+                        e: f64,
+                        g: f64| x
+        .set_transform(a, b, c, d, e, g));
+    f!("resetTransform", |x| x.reset_transform());
+    f!("drawImage3", |x, a: f64, b: f64| x.draw_image(a, b));
+    f!("drawImage5", |x, a: f64, b: f64, w: f64, hh: f64| x
+        .draw_image_scaled(a, b, w, hh));
+    f!(
+        "drawImage9",
+        |x, v: Rest<f64>| if let [sx, sy, sw, sh, dx, dy, dw, dh] = v.0[..] {
+            x.draw_image_sub(sx, sy, sw, sh, dx, dy, dw, dh)
+        }
+    );
+    f!("setFillStyle", |x, v: String| x.set_fill_style(v.as_str()));
+    f!("setStrokeStyle", |x, v: String| x
+        .set_stroke_style(v.as_str()));
+    f!("setGlobalAlpha", |x, v: f64| x.set_global_alpha(v));
+    f!("setComposite", |x, v: String| x
+        .set_global_composite_operation(&v));
+    f!("setLineWidth", |x, v: f64| x.set_line_width(v));
+    f!("setLineCap", |x, v: String| x.set_line_cap(&v));
+    f!("setLineJoin", |x, v: String| x.set_line_join(&v));
+    f!("setMiterLimit", |x, v: f64| x.set_miter_limit(v));
+    f!("setSmoothing", |x, v: bool| x
+        .set_image_smoothing_enabled(v));
+    f!("getNum", |x, name: String| {
+        let s = x.state();
+        match name.as_str() {
+            "globalAlpha" => s.global_alpha,
+            "lineWidth" => s.line_width,
+            "miterLimit" => s.miter_limit,
+            "imageSmoothingEnabled" => s.image_smoothing as u8 as f64,
+            _ => f64::NAN,
+        }
+    });
+    f!("getStr", |x, name: String| {
+        let s = x.state();
+        match name.as_str() {
+            "fillStyle" => css_of(s.fill.color()),
+            "strokeStyle" => css_of(s.stroke.color()),
+            "globalCompositeOperation" => s.composite.name().to_string(),
+            "lineCap" => match s.line_cap {
+                LineCap::Butt => "butt",
+                LineCap::Round => "round",
+                LineCap::Square => "square",
+            }
+            .to_string(),
+            "lineJoin" => match s.line_join {
+                LineJoin::Miter => "miter",
+                LineJoin::Round => "round",
+                LineJoin::Bevel => "bevel",
+            }
+            .to_string(),
+            _ => String::new(),
+        }
+    });
+    f!("width", |x| x.canvas_width() as f64);
+    f!("height", |x| x.canvas_height() as f64);
+    f!("setWidth", |x, v: f64| x.set_canvas_width(v));
+    f!("setHeight", |x, v: f64| x.set_canvas_height(v));
+    f!("setStyle", |x, css: String| x.set_style(&css));
+    f!("styleSet", |x, k: String, v: String| x
+        .style_mut()
+        .set(&k, &v));
+    {
+        let h = host.clone();
+        n.set(
+            "missing",
+            Function::new(ctx.clone(), move |name: String| {
+                h.borrow_mut().record_missing(&name)
+            })?,
+        )?;
+    }
+    {
+        let h = host.clone();
+        n.set(
+            "getImageData",
+            Function::new(
+                ctx.clone(),
+                move |ctx: Ctx<'js>,
+                      sx: f64,
+                      sy: f64,
+                      sw: f64,
+                      sh: f64|
+                      -> Result<Option<TypedArray<'js, U8Clamped>>> {
+                    let img = h.borrow().x.get_image_data(sx, sy, sw, sh);
+                    match img {
+                        None => Ok(None),
+                        Some(img) => {
+                            let data: Vec<U8Clamped> =
+                                img.data.into_iter().map(U8Clamped).collect();
+                            Ok(Some(TypedArray::new(ctx, data)?))
+                        }
+                    }
+                },
+            )?,
+        )?;
+    }
+    {
+        let h = host.clone();
+        n.set(
+            "putImageData",
+            Function::new(
+                ctx.clone(),
+                move |data: TypedArray<'js, U8Clamped>, w: u32, hh: u32, dx: f64, dy: f64| {
+                    // SAFETY: the bytes are copied out at once, before any JavaScript runs
+                    // again, as `as_bytes` requires; a detached buffer gives `None`.
+                    let bytes = unsafe { data.as_bytes() }.map(<[u8]>::to_vec);
+                    if let Some(bytes) = bytes {
+                        let img = ImageData {
+                            width: w,
+                            height: hh,
+                            data: bytes,
+                        };
+                        h.borrow_mut().x.put_image_data(&img, dx, dy);
+                    }
+                },
+            )?,
+        )?;
+    }
+    Ok(n)
+}
+
+/// A colour as the canvas serialises a style: `#rrggbb` when opaque, else
+/// `rgba(r, g, b, a)` with the fewest decimals of `a` that give back the same 8-bit alpha.
+pub fn css_of(c: Color) -> String {
+    if c.a == 255 {
+        return format!("#{:02x}{:02x}{:02x}", c.r, c.g, c.b);
+    }
+    let mut alpha = String::from("0");
+    if c.a > 0 {
+        for d in 1..=6 {
+            let s = format!("{:.*}", d, c.a as f64 / 255.0);
+            let v: f64 = s.parse().unwrap_or(0.0);
+            if (v * 255.0).round() as u8 == c.a {
+                alpha = crate::color::js_number_to_string(v);
+                break;
+            }
+        }
+    }
+    format!("rgba({}, {}, {}, {alpha})", c.r, c.g, c.b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn styles_serialise_as_the_canvas_does() {
+        assert_eq!(css_of(Color::rgba8(255, 0, 16, 255)), "#ff0010");
+        assert_eq!(css_of(Color::rgba8(1, 2, 3, 128)), "rgba(1, 2, 3, 0.5)");
+        assert_eq!(css_of(Color::rgba8(1, 2, 3, 77)), "rgba(1, 2, 3, 0.3)");
+        assert_eq!(css_of(Color::rgba8(1, 2, 3, 0)), "rgba(1, 2, 3, 0)");
+    }
+}
