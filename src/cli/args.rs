@@ -42,6 +42,31 @@ pub enum Command {
     ///
     /// Example: dweet bench photon --model fast --threads 2 --seconds 3 --json
     Bench(crate::cli::bench::BenchArgs),
+    /// Run every dweet of a corpus headless and classify it: clean, throws, or missing API.
+    ///
+    /// Example: dweet corpus --frames 120 --json
+    Corpus(crate::cli::corpus::CorpusArgs),
+}
+
+/// A dweet's JavaScript instead of a registered dweet (needs the `js` feature).
+#[derive(Debug, Clone, Default, ClapArgs)]
+pub struct JsFlags {
+    /// Run dwitter JavaScript (the body of u(t)) from FILE, or from stdin with `-`.
+    #[arg(long, value_name = "FILE", conflicts_with = "code")]
+    pub js: Option<PathBuf>,
+    /// Run this dwitter JavaScript (the body of u(t)).
+    #[arg(long, value_name = "CODE")]
+    pub code: Option<String>,
+    /// Math.random seed for JavaScript dweets (mulberry32; default 0).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u32>,
+}
+
+impl JsFlags {
+    /// True when JavaScript was given.
+    pub fn given(&self) -> bool {
+        self.js.is_some() || self.code.is_some()
+    }
 }
 
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
@@ -97,7 +122,7 @@ impl DweetFlags {
 #[derive(Debug, Clone, ClapArgs)]
 pub struct RunArgs {
     /// The dweet to run (see `dweet list`).
-    #[arg(default_value = crate::registry::DEFAULT_DWEET)]
+    #[arg(default_value = crate::registry::DEFAULT_DWEET, conflicts_with_all = ["js", "code"])]
     pub name: String,
     /// Quit after this many shown frames.
     #[arg(long, value_name = "N")]
@@ -108,6 +133,9 @@ pub struct RunArgs {
     /// Settings for the dweet.
     #[command(flatten)]
     pub dweet: DweetFlags,
+    /// JavaScript to run instead of a registered dweet.
+    #[command(flatten)]
+    pub js: JsFlags,
 }
 
 impl RunArgs {
@@ -118,6 +146,7 @@ impl RunArgs {
             frames: None,
             paused: false,
             dweet: DweetFlags::default(),
+            js: JsFlags::default(),
         }
     }
 }
@@ -133,8 +162,9 @@ pub struct ListArgs {
 /// `dweet capture`.
 #[derive(Debug, Clone, ClapArgs)]
 pub struct CaptureArgs {
-    /// The dweet to capture (see `dweet list`).
-    pub name: String,
+    /// The dweet to capture (see `dweet list`); not with --js or --code.
+    #[arg(required_unless_present_any = ["js", "code"], conflicts_with_all = ["js", "code"])]
+    pub name: Option<String>,
     /// Frames to write: numbers and ranges, like 0,90,600 or 0..=120.
     #[arg(long, value_name = "LIST", default_value = "0")]
     pub frames: String,
@@ -147,6 +177,9 @@ pub struct CaptureArgs {
     /// Settings for the dweet.
     #[command(flatten)]
     pub dweet: DweetFlags,
+    /// JavaScript to capture instead of a registered dweet.
+    #[command(flatten)]
+    pub js: JsFlags,
 }
 
 #[cfg(test)]
@@ -168,6 +201,26 @@ mod tests {
         );
         assert!(Args::try_parse_from(["dweet", "capture"]).is_err());
         assert!(Args::try_parse_from(["dweet", "capture", "x", "--bogus"]).is_err());
+    }
+
+    #[test]
+    fn js_flags() {
+        let a = Args::try_parse_from(["dweet", "capture", "--js", "-", "--seed", "7"]).unwrap();
+        let Some(Command::Capture(c)) = a.command else {
+            panic!("capture expected")
+        };
+        assert_eq!(c.name, None);
+        assert_eq!(c.js.js, Some(PathBuf::from("-")));
+        assert_eq!(c.js.seed, Some(7));
+        assert!(c.js.given());
+        let a = Args::try_parse_from(["dweet", "run", "--code", "x.fillRect(0,0,9,9)"]).unwrap();
+        let Some(Command::Run(r)) = a.command else {
+            panic!("run expected")
+        };
+        assert_eq!(r.js.code.as_deref(), Some("x.fillRect(0,0,9,9)"));
+        assert!(Args::try_parse_from(["dweet", "capture", "default", "--code", "1"]).is_err());
+        assert!(Args::try_parse_from(["dweet", "capture", "--js", "a", "--code", "1"]).is_err());
+        assert!(Args::try_parse_from(["dweet", "run", "default", "--js", "a"]).is_err());
     }
 
     #[test]

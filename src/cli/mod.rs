@@ -8,6 +8,8 @@ pub mod args;
 pub mod bench;
 pub mod brdf;
 pub mod converge;
+pub mod corpus;
+pub mod js;
 
 use crate::registry;
 use anyhow::{Context as _, Result};
@@ -48,6 +50,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Brdf(a)) => brdf::run(a),
         Some(Command::Converge(a)) => converge::run(a),
         Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Corpus(a)) => corpus::run(a),
     }
 }
 
@@ -74,12 +77,18 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = crate::capture::parse_frames(&a.frames).context("--frames")?;
-    let settings = a.dweet.settings();
-    let dweet = registry::build(&a.name, &settings)?;
+    let (name, dweet) = match js::build(&a.js)? {
+        Some(js) => js,
+        None => {
+            let name = a.name.clone().unwrap_or_default();
+            let dweet = registry::build(&name, &a.dweet.settings())?;
+            (name, dweet)
+        }
+    };
     let mut runner = crate::Runner::new(dweet);
     let mut out = std::io::stdout().lock();
     let mut print_err = None;
-    crate::capture::capture(&mut runner, &a.name, &frames, &a.out, a.raw, |p| {
+    crate::capture::capture(&mut runner, &name, &frames, &a.out, a.raw, |p| {
         if let Err(e) = writeln!(out, "{}", p.display()) {
             print_err.get_or_insert(e);
         }
@@ -92,18 +101,26 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
 
 #[cfg(feature = "window")]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
-    let opts = crate::window::WindowOptions {
+    let mut opts = crate::window::WindowOptions {
         name: a.name.clone(),
         settings: a.dweet.settings(),
         frames: a.frames,
         paused: a.paused,
     };
+    if let Some((name, dweet)) = js::build(&a.js)? {
+        opts.name = name;
+        crate::window::run_dweet(dweet, &opts)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     crate::window::run(opts)?;
     Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(not(feature = "window"))]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
+    if js::build(&a.js)?.is_some() {
+        anyhow::bail!("this build has no window (built without the `window` feature); capture frames headless instead: dweet capture --js FILE --frames 0,60 --out out");
+    }
     registry::find(&a.name)?;
     anyhow::bail!(
         "this build has no window (built without the `window` feature); capture frames headless instead: dweet capture {} --frames 0,60 --out out",

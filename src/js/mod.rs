@@ -22,6 +22,7 @@
 //!
 //! Nothing a dweet does can panic the host: every failure is a [`JsError`].
 
+pub mod corpus;
 mod engine;
 mod error;
 mod host;
