@@ -22,6 +22,8 @@
   G.FPS = 60;
   G.window = G;
   G.self = G;
+  G.parent = G;
+  G.top = G;
   G.ImageData = H.ImageData;
   G.DOMException = H.DOMException;
   G.CanvasRenderingContext2D = B.CanvasRenderingContext2D;
@@ -53,22 +55,20 @@
     "SpeechSynthesisUtterance", "MediaRecorder", "WebSocket", "Worker", "XMLHttpRequest",
     "matchMedia", "getComputedStyle", "prompt", "confirm", "open"].forEach(stubFunction);
 
-  // new Function("t", code) in sloppy mode at global scope; on a syntax error the site's other
-  // form, the body inside `function u(t) {...}` evaluated at global scope. If both fail, `u`
-  // throws the error on every call, as the site's editor does. Returns null or the error text.
+  // The site's newCode(code): the body evaluated as `function u(t) {\ncode\n}` by a direct,
+  // sloppy eval inside a function, and that function installed as the global `u`. So the name
+  // `u` inside the body is the wrapper's local binding (the site's own comment: a dweet that
+  // reassigns `u` reassigns the local, leaving window.u working), and the wrapper's parameter
+  // `code` is visible to the dweet, as on the site. If it does not compile, `u` throws the
+  // error on every call. Returns null or the error text.
+  var newCode = (0, eval)('(function (code) {\n  eval("function u(t) {\\n" + code + "\\n}");\n  return u;\n})');
   function compile(code) {
     try {
-      G.u = new Function("t", code);
+      G.u = newCode(code);
       return null;
     } catch (e) {
-      try {
-        (0, eval)("function u(t) {\n" + code + "\n}");
-        if (typeof G.u !== "function") throw e;
-        return null;
-      } catch (e2) {
-        G.u = function (t) { throw e2; };
-        return H.describe(e2)[1];
-      }
+      G.u = function (t) { throw e; };
+      return H.describe(e)[1];
     }
   }
 
@@ -78,6 +78,7 @@
     G.frame = f;
     G.time = t;
     try {
+      if (typeof G.u !== "function") throw new TypeError("u is not a function");
       G.u(t);
       return null;
     } catch (e) {

@@ -2,9 +2,12 @@
 //! the same [`Context`] as the Rust ports. Behind the cargo feature `js`.
 //!
 //! [`JsDweet`] runs a dweet as dwitter.net's page does (`/work/shared/dwitter-runtime.md`):
-//! - the body is compiled as `new Function("t", code)`, sloppy, at global scope; if that is a
-//!   syntax error, as `function u(t) {\ncode\n}` evaluated at global scope (the site's editor
-//!   form); if that fails too, the error is shown on every frame and the canvas is left alone;
+//! - the body is compiled as the site's `newCode(code)` does it (dweet.html, lionleaf/dwitter
+//!   master): `eval("function u(t) {\n"+code+"\n}")`, a direct sloppy eval inside a function,
+//!   whose result becomes the global `u`. So `u` inside the body is that function's local
+//!   binding: a dweet that reassigns `u` (`for(u=0;...)`, common in golfed dweets) keeps
+//!   running, as the site's comment says it must. (`new Function("t", code)`, the site's older
+//!   form, would break them.) A code error is shown on every frame and the canvas left alone;
 //! - the globals `c`, `x`, `S`, `C`, `T`, `R`, `u`, `time`, `frame` are plain writable globals;
 //!   implicit globals and properties on `u` persist across frames; `frame` is n+1 in call n;
 //! - `x` and `c` are objects whose prototypes carry the methods, getters and setters (so

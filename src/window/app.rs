@@ -19,7 +19,7 @@ use std::rc::Rc;
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
 use winit::dpi::{LogicalSize, PhysicalSize};
-use winit::event::{ElementState, KeyEvent, WindowEvent};
+use winit::event::{ElementState, KeyEvent, MouseButton, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, OwnedDisplayHandle};
 use winit::window::{Fullscreen, Window, WindowId};
 
@@ -38,6 +38,10 @@ pub struct App {
     title: String,
     title_at: Option<Instant>,
     redraw_pending: bool,
+    /// Mouse buttons held, as `MouseEvent.buttons`.
+    buttons: u8,
+    /// The last cursor position, in window pixels.
+    cursor: (f64, f64),
 }
 
 /// The window and what draws into it.
@@ -63,7 +67,48 @@ impl App {
             title: String::new(),
             title_at: None,
             redraw_pending: false,
+            buttons: 0,
+            cursor: (0.0, 0.0),
         }
+    }
+
+    /// Passes a mouse event to the dweet, at the cursor's place within the shown 16:9 frame.
+    fn pointer(&mut self, kind: crate::dweet::PointerKind, button: u8) {
+        let Some(view) = &self.view else { return };
+        let size = view.window.inner_size();
+        let Some((fx, fy, _, _)) = crate::display::letterbox(size.width, size.height) else {
+            return;
+        };
+        let event = crate::dweet::PointerEvent {
+            kind,
+            x: self.cursor.0 - fx as f64,
+            y: self.cursor.1 - fy as f64,
+            button,
+            buttons: self.buttons,
+        };
+        self.session.pointer(&event);
+        if self.session.paused() {
+            self.request_redraw(); // a handler may have drawn
+        }
+    }
+
+    fn mouse_input(&mut self, state: ElementState, button: MouseButton) {
+        let (b, bit) = match button {
+            MouseButton::Left => (0, 1),
+            MouseButton::Middle => (1, 4),
+            MouseButton::Right => (2, 2),
+            MouseButton::Back => (3, 8),
+            MouseButton::Forward => (4, 16),
+            MouseButton::Other(_) => return,
+        };
+        let kind = if state == ElementState::Pressed {
+            self.buttons |= bit;
+            crate::dweet::PointerKind::Down
+        } else {
+            self.buttons &= !bit;
+            crate::dweet::PointerKind::Up
+        };
+        self.pointer(kind, b);
     }
 
     /// What the run ended with: an error if the window could not be made or drawn.
@@ -240,6 +285,11 @@ impl ApplicationHandler for App {
                 ..
             } if event.state == ElementState::Pressed => self.key(&event),
             WindowEvent::RedrawRequested => self.redraw(event_loop),
+            WindowEvent::CursorMoved { position, .. } => {
+                self.cursor = (position.x, position.y);
+                self.pointer(crate::dweet::PointerKind::Move, 0);
+            }
+            WindowEvent::MouseInput { state, button, .. } => self.mouse_input(state, button),
             _ => {}
         }
     }

@@ -120,6 +120,13 @@ impl Session {
         self.queue.push_back(action);
     }
 
+    /// Passes a mouse event to the dweet (a JavaScript dweet's `c.onmousemove` and friends),
+    /// paused or not: on the site, pausing stops `u` but not the page's event handlers.
+    /// Handlers may draw on the canvas.
+    pub fn pointer(&mut self, event: &crate::dweet::PointerEvent) {
+        self.runner.pointer(event);
+    }
+
     /// True when actions wait to be applied.
     pub fn has_queued(&self) -> bool {
         !self.queue.is_empty()
