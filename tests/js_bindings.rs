@@ -20,13 +20,25 @@ fn same(code: &str, port: impl FnOnce(&mut Context)) {
     assert_eq!(d.last_error(), None, "{code}");
     let mut want = Context::new();
     port(&mut want);
-    assert_eq!((got.canvas_width(), got.canvas_height()), (want.canvas_width(), want.canvas_height()), "{code}");
+    assert_eq!(
+        (got.canvas_width(), got.canvas_height()),
+        (want.canvas_width(), want.canvas_height()),
+        "{code}"
+    );
     assert_eq!(got.state(), want.state(), "state after {code}");
     match (got.pixmap(), want.pixmap()) {
         (Some(a), Some(b)) => {
-            let differ = a.pixels().iter().zip(b.pixels()).filter(|(p, q)| p != q).count();
+            let differ = a
+                .pixels()
+                .iter()
+                .zip(b.pixels())
+                .filter(|(p, q)| p != q)
+                .count();
             assert_eq!(differ, 0, "{differ} pixels differ for {code}");
-            assert!(b.pixels().iter().any(|p| p.alpha() > 0) || code.contains("clear"), "the port drew something for {code}");
+            assert!(
+                b.pixels().iter().any(|p| p.alpha() > 0) || code.contains("clear"),
+                "the port drew something for {code}"
+            );
         }
         (None, None) => {}
         _ => panic!("one side has no bitmap: {code}"),
@@ -45,7 +57,9 @@ fn rects() {
         x.stroke_rect(10.5, 10.0, 40.0, 20.0);
     });
     // Strings convert to numbers as in JavaScript; NaN ignores the call.
-    same("x.fillRect('5',1,2,'3');x.fillRect(NaN,0,9,9)", |x| x.fill_rect(5.0, 1.0, 2.0, 3.0));
+    same("x.fillRect('5',1,2,'3');x.fillRect(NaN,0,9,9)", |x| {
+        x.fill_rect(5.0, 1.0, 2.0, 3.0)
+    });
 }
 
 #[test]
@@ -175,14 +189,17 @@ fn draw_image_in_its_three_forms() {
         x.fill_rect(10.0, 5.0, 8.0, 8.0);
         x.draw_image_scaled(-9.0, -9.0, 1938.0, 1098.0);
     });
-    same(&format!("{setup}x.imageSmoothingEnabled=false;x.drawImage(c,0,0,64,32,200,200,128,64)"), |x| {
-        x.set_fill_style("#08f");
-        x.fill_rect(0.0, 0.0, 64.0, 32.0);
-        x.set_fill_style("red");
-        x.fill_rect(10.0, 5.0, 8.0, 8.0);
-        x.set_image_smoothing_enabled(false);
-        x.draw_image_sub(0.0, 0.0, 64.0, 32.0, 200.0, 200.0, 128.0, 64.0);
-    });
+    same(
+        &format!("{setup}x.imageSmoothingEnabled=false;x.drawImage(c,0,0,64,32,200,200,128,64)"),
+        |x| {
+            x.set_fill_style("#08f");
+            x.fill_rect(0.0, 0.0, 64.0, 32.0);
+            x.set_fill_style("red");
+            x.fill_rect(10.0, 5.0, 8.0, 8.0);
+            x.set_image_smoothing_enabled(false);
+            x.draw_image_sub(0.0, 0.0, 64.0, 32.0, 200.0, 200.0, 128.0, 64.0);
+        },
+    );
     let (d, _) = js("x.drawImage(c,1,2,3)");
     assert_eq!(
         d.last_error().unwrap().message,
@@ -266,5 +283,8 @@ fn too_few_arguments_throw_chromes_type_error() {
         "IndexSizeError: Failed to execute 'arc' on 'CanvasRenderingContext2D': The radius provided (-1) is negative."
     );
     let (d, _) = js("f=x.fillRect;f(0,0,1,1)");
-    assert_eq!(d.last_error().unwrap().message, "TypeError: Illegal invocation");
+    assert_eq!(
+        d.last_error().unwrap().message,
+        "TypeError: Illegal invocation"
+    );
 }

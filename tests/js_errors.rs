@@ -14,7 +14,11 @@ fn step(d: &mut JsDweet, x: &mut Context, n: u64) {
 
 #[test]
 fn an_exception_is_shown_and_the_next_frame_runs() {
-    let mut d = JsDweet::new("if(frame==2)foo();x.fillRect(frame,0,1,1)", JsOptions::default()).unwrap();
+    let mut d = JsDweet::new(
+        "if(frame==2)foo();x.fillRect(frame,0,1,1)",
+        JsOptions::default(),
+    )
+    .unwrap();
     let mut x = Context::new();
     step(&mut d, &mut x, 0);
     assert_eq!(d.last_error(), None);
@@ -22,13 +26,20 @@ fn an_exception_is_shown_and_the_next_frame_runs() {
     let e = d.last_error().expect("frame 2 throws").clone();
     assert_eq!(e.kind, JsErrorKind::Exception);
     assert_eq!(e.message, "ReferenceError: foo is not defined");
-    assert_eq!(d.status().as_deref(), Some("ReferenceError: foo is not defined"));
+    assert_eq!(
+        d.status().as_deref(),
+        Some("ReferenceError: foo is not defined")
+    );
     step(&mut d, &mut x, 2);
     assert_eq!(d.last_error(), None, "cleared after a clean frame");
     assert_eq!(d.status(), None);
     let p = x.pixmap().unwrap();
     assert_eq!(p.pixel(1, 0).unwrap().alpha(), 255);
-    assert_eq!(p.pixel(2, 0).unwrap().alpha(), 0, "frame 2 stopped at the throw");
+    assert_eq!(
+        p.pixel(2, 0).unwrap().alpha(),
+        0,
+        "frame 2 stopped at the throw"
+    );
     assert_eq!(p.pixel(3, 0).unwrap().alpha(), 255);
 }
 
@@ -40,7 +51,10 @@ fn thrown_values_show_as_string_of_them() {
         ("throw new RangeError('r')", "RangeError: r"),
         ("null.f", "TypeError: cannot read property 'f' of null"),
         ("throw {toString(){return 'custom'}}", "custom"),
-        ("throw {toString(){throw 1}}", "Uncaught exception (String() of it threw too)"),
+        (
+            "throw {toString(){throw 1}}",
+            "Uncaught exception (String() of it threw too)",
+        ),
     ] {
         let mut d = JsDweet::new(code, JsOptions::default()).unwrap();
         step(&mut d, &mut Context::new(), 0);
@@ -69,17 +83,27 @@ fn a_frame_past_the_limit_is_interrupted_and_the_dweet_paused() {
         ..Default::default()
     };
     // A try cannot catch the interrupt.
-    let mut d = JsDweet::new("x.fillRect(0,0,1,1);if(frame==2)try{for(;;);}catch(e){}", opts).unwrap();
+    let mut d = JsDweet::new(
+        "x.fillRect(0,0,1,1);if(frame==2)try{for(;;);}catch(e){}",
+        opts,
+    )
+    .unwrap();
     let mut x = Context::new();
     step(&mut d, &mut x, 0);
     assert!(!d.timed_out());
     let started = Instant::now();
     step(&mut d, &mut x, 1);
     let took = started.elapsed();
-    assert!(took >= Duration::from_millis(200) && took < Duration::from_secs(3), "{took:?}");
+    assert!(
+        took >= Duration::from_millis(200) && took < Duration::from_secs(3),
+        "{took:?}"
+    );
     assert!(d.timed_out());
     let e = d.last_error().unwrap();
-    assert_eq!((e.kind, e.message.as_str()), (JsErrorKind::Timeout, TIMED_OUT));
+    assert_eq!(
+        (e.kind, e.message.as_str()),
+        (JsErrorKind::Timeout, TIMED_OUT)
+    );
     assert_eq!(TIMED_OUT, "Frame timed out, paused dweet.");
     // Paused: later frames do not call u.
     x.set_canvas_width(1920.0);
@@ -119,7 +143,11 @@ fn missing_apis_are_named_and_thrown() {
     step(&mut d, &mut x, 1);
     assert_eq!(d.missing_apis(), vec!["document", "x.createLinearGradient"]);
     // Setting an unbound property to its default changes nothing and throws nothing.
-    let mut d = JsDweet::new("x.shadowBlur=0;x.font='10px sans-serif';x.setLineDash([])", JsOptions::default()).unwrap();
+    let mut d = JsDweet::new(
+        "x.shadowBlur=0;x.font='10px sans-serif';x.setLineDash([])",
+        JsOptions::default(),
+    )
+    .unwrap();
     step(&mut d, &mut x, 0);
     assert_eq!(d.last_error(), None);
     assert!(d.missing_apis().is_empty());
@@ -143,17 +171,42 @@ fn garbage_input_never_panics() {
         ..Default::default()
     };
     let mut cases: Vec<String> = [
-        "", "}", "{", "))))", "\u{0}", "\u{feff}x", "`", "/*", "eval('}')", "function f(){f()}f()",
-        "new Array(1e9).fill(0)", "a=[];for(;;)a.push(new Array(1e6))", "x.putImageData({},0,0)",
-        "x.putImageData(x.getImageData(0,0,1,1))", "c.width=-1;c.height=1e12;x.fillRect(0,0,9,9)",
-        "x.drawImage(c,NaN,0)", "x.drawImage(null,0,0)", "x.getImageData(0,0,1e5,1e5)",
-        "Object.prototype.x=1;delete globalThis.x;x.fillRect(0,0,1,1)", "c.style=null;c.style.filter=Symbol()",
-        "x.fillStyle=Symbol()", "x.fillRect(1n,2,3,4)", "x.lineWidth={valueOf(){throw 1}}",
-        "with(new Proxy({},{has(){throw 2}}))a", "u.call=null;u.apply=null", "Math.random=null",
-        "globalThis.__proto__=null", "x.__proto__=null;x.fillRect(0,0,1,1)", "c.onmousemove=5",
-        "x.setTransform({})", "x.ellipse(1,1,-1,1,0,0,1)", "x.arc(0,0,1e308,0,1e308);x.fill()",
-        "x.putImageData(new ImageData(new Uint8ClampedArray(8),1),5,5)", "new ImageData(0,0)",
-        "x.putImageData(new ImageData(2,2),1e10,-1e10)", "x.createImageData(-3,2)",
+        "",
+        "}",
+        "{",
+        "))))",
+        "\u{0}",
+        "\u{feff}x",
+        "`",
+        "/*",
+        "eval('}')",
+        "function f(){f()}f()",
+        "new Array(1e9).fill(0)",
+        "a=[];for(;;)a.push(new Array(1e6))",
+        "x.putImageData({},0,0)",
+        "x.putImageData(x.getImageData(0,0,1,1))",
+        "c.width=-1;c.height=1e12;x.fillRect(0,0,9,9)",
+        "x.drawImage(c,NaN,0)",
+        "x.drawImage(null,0,0)",
+        "x.getImageData(0,0,1e5,1e5)",
+        "Object.prototype.x=1;delete globalThis.x;x.fillRect(0,0,1,1)",
+        "c.style=null;c.style.filter=Symbol()",
+        "x.fillStyle=Symbol()",
+        "x.fillRect(1n,2,3,4)",
+        "x.lineWidth={valueOf(){throw 1}}",
+        "with(new Proxy({},{has(){throw 2}}))a",
+        "u.call=null;u.apply=null",
+        "Math.random=null",
+        "globalThis.__proto__=null",
+        "x.__proto__=null;x.fillRect(0,0,1,1)",
+        "c.onmousemove=5",
+        "x.setTransform({})",
+        "x.ellipse(1,1,-1,1,0,0,1)",
+        "x.arc(0,0,1e308,0,1e308);x.fill()",
+        "x.putImageData(new ImageData(new Uint8ClampedArray(8),1),5,5)",
+        "new ImageData(0,0)",
+        "x.putImageData(new ImageData(2,2),1e10,-1e10)",
+        "x.createImageData(-3,2)",
         "for(i=0;i<1e4;i++)x.save();for(i=0;i<2e4;i++)x.restore()",
         "eval(unescape(escape`\\ud800`.replace(/u(..)/g,'$1%')))",
     ]
@@ -161,7 +214,9 @@ fn garbage_input_never_panics() {
     .map(|s| s.to_string())
     .collect();
     // And deterministic noise: printable bytes, brackets and operators.
-    let alphabet: Vec<char> = "x.fillRect(0,9)[]{};=+-*/%`'\"\\ cwidthS()C()T()R()u.t frame".chars().collect();
+    let alphabet: Vec<char> = "x.fillRect(0,9)[]{};=+-*/%`'\"\\ cwidthS()C()T()R()u.t frame"
+        .chars()
+        .collect();
     let mut s = 0x2545F4914F6CDD1Du64;
     for _ in 0..60 {
         let mut code = String::new();

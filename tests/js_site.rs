@@ -122,7 +122,10 @@ fn pack(code: &str) -> String {
 fn unicode_packed_dweets_unpack_and_run() {
     let inner = "for(i=0;i<9;i++)x.fillRect(i*2,0,1,1);u.k=(u.k|0)+1";
     let packed = pack(inner);
-    assert!(!packed.contains("fillRect"), "the code is hidden in the packing");
+    assert!(
+        !packed.contains("fillRect"),
+        "the code is hidden in the packing"
+    );
     let (d, x) = frames(&packed, 2);
     assert_eq!(d.last_error(), None);
     for i in 0..9 {
@@ -139,7 +142,10 @@ fn reassigning_u_in_the_body_keeps_the_dweet_running() {
     assert_eq!(alpha(&x, 3, 0), 255, "the third call ran");
     // A global u that is not a function fails as V8 says it.
     let (d, _) = frames("globalThis.u=5", 2);
-    assert_eq!(d.last_error().unwrap().message, "TypeError: u is not a function");
+    assert_eq!(
+        d.last_error().unwrap().message,
+        "TypeError: u is not a function"
+    );
 }
 
 #[test]
@@ -169,11 +175,25 @@ fn math_random_is_seeded_mulberry32() {
             ..Default::default()
         };
         let (d, _) = frames_with(code, 1, opts);
-        let want: Vec<String> = mulberry32(seed, 3).into_iter().map(js_number_to_string).collect();
-        assert_eq!(d.last_error().unwrap().message, want.join(","), "seed {seed}");
+        let want: Vec<String> = mulberry32(seed, 3)
+            .into_iter()
+            .map(js_number_to_string)
+            .collect();
+        assert_eq!(
+            d.last_error().unwrap().message,
+            want.join(","),
+            "seed {seed}"
+        );
     }
     let (a, _) = frames_with(code, 1, JsOptions::default());
-    let (b, _) = frames_with(code, 1, JsOptions { seed: 1, ..Default::default() });
+    let (b, _) = frames_with(
+        code,
+        1,
+        JsOptions {
+            seed: 1,
+            ..Default::default()
+        },
+    );
     assert_ne!(a.last_error(), b.last_error());
 }
 
