@@ -208,3 +208,23 @@ fn a_js_dweet_runs_under_the_runner() {
     assert_eq!(r.status(), None);
     let _ = JsErrorKind::Syntax;
 }
+
+#[test]
+fn mouse_events_reach_the_handlers_and_may_draw() {
+    use dweet::{PointerEvent, PointerKind};
+    let (mut d, mut x) = frames(
+        "if(frame==1){c.onmousemove=e=>x.fillRect(e.clientX,e.offsetY,1,1);onclick=e=>u.clicked=e.button+1;\
+         c.addEventListener('mousedown',e=>{u.down=e.buttons})} if(u.clicked==1&&u.down==1)x.fillRect(0,0,1,1)",
+        1,
+    );
+    let ev = |kind, x: f64, y: f64, buttons| PointerEvent { kind, x, y, button: 0, buttons };
+    d.pointer_event(&ev(PointerKind::Move, 5.0, 6.0, 0), &mut x);
+    assert_eq!(alpha(&x, 5, 6), 255, "the move handler drew");
+    d.pointer_event(&ev(PointerKind::Down, 5.0, 6.0, 1), &mut x);
+    d.pointer_event(&ev(PointerKind::Up, 5.0, 6.0, 0), &mut x);
+    assert_eq!(alpha(&x, 0, 0), 0);
+    x.set_frame(2);
+    d.frame(dweet::clock::t_of(1), &mut x);
+    assert_eq!(d.last_error(), None);
+    assert_eq!(alpha(&x, 0, 0), 255, "click and mousedown were seen");
+}
