@@ -10,7 +10,9 @@ use std::path::PathBuf;
 fn corpus() -> Option<Vec<Entry>> {
     let path = std::env::var_os("DWEET_CORPUS")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/dweets-corpus.json"));
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/dweets-corpus.json")
+        });
     if !path.exists() {
         eprintln!("skipped: no corpus at {}", path.display());
         return None;
@@ -21,7 +23,10 @@ fn corpus() -> Option<Vec<Entry>> {
 #[test]
 fn the_packed_dweet_21705_unpacks_and_runs_cleanly() {
     let Some(c) = corpus() else { return };
-    let e = c.iter().find(|e| e.id == 21705).expect("dweet 21705 is in the corpus");
+    let e = c
+        .iter()
+        .find(|e| e.id == 21705)
+        .expect("dweet 21705 is in the corpus");
     assert!(e.code.starts_with("eval(unescape(escape`"));
     let o = run_one(e, 3, JsOptions::default());
     assert_eq!((o.status, o.error.as_deref()), (Status::Clean, None));
@@ -37,8 +42,16 @@ fn a_fixed_sample_mostly_runs_cleanly_and_every_failure_is_named() {
         match o.status {
             Status::Clean => clean += 1,
             Status::Missing => assert!(!o.missing.is_empty()),
-            Status::Error => assert!(o.error.as_deref().is_some_and(|m| !m.is_empty()), "{}", e.id),
+            Status::Error => assert!(
+                o.error.as_deref().is_some_and(|m| !m.is_empty()),
+                "{}",
+                e.id
+            ),
         }
     }
-    assert!(clean * 10 >= sample.len() * 7, "{clean} of {} clean", sample.len());
+    assert!(
+        clean * 10 >= sample.len() * 7,
+        "{clean} of {} clean",
+        sample.len()
+    );
 }

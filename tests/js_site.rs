@@ -217,7 +217,13 @@ fn mouse_events_reach_the_handlers_and_may_draw() {
          c.addEventListener('mousedown',e=>{u.down=e.buttons})} if(u.clicked==1&&u.down==1)x.fillRect(0,0,1,1)",
         1,
     );
-    let ev = |kind, x: f64, y: f64, buttons| PointerEvent { kind, x, y, button: 0, buttons };
+    let ev = |kind, x: f64, y: f64, buttons| PointerEvent {
+        kind,
+        x,
+        y,
+        button: 0,
+        buttons,
+    };
     d.pointer_event(&ev(PointerKind::Move, 5.0, 6.0, 0), &mut x);
     assert_eq!(alpha(&x, 5, 6), 255, "the move handler drew");
     d.pointer_event(&ev(PointerKind::Down, 5.0, 6.0, 1), &mut x);
