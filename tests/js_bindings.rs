@@ -288,3 +288,36 @@ fn too_few_arguments_throw_chromes_type_error() {
         "TypeError: Illegal invocation"
     );
 }
+
+#[test]
+fn text_draws_and_measures_as_the_context_does() {
+    same(
+        "x.font='bold 60px Arial';x.textAlign='center';x.textBaseline='middle';x.fillText('Hi!',200,100);x.strokeText('AV',100,200,40)",
+        |x| {
+            x.set_font("bold 60px Arial");
+            x.set_text_align("center");
+            x.set_text_baseline("middle");
+            x.fill_text("Hi!", 200.0, 100.0, None);
+            x.stroke_text("AV", 100.0, 200.0, Some(40.0));
+        },
+    );
+    // The getters read back what Chrome serialises; measureText is a TextMetrics.
+    let (d, x) = js("x.font='italic 2em serif';u.w=x.measureText('Hello').width;u.f=x.font;x.fillText(u.f+' '+u.w,9,99)");
+    assert_eq!(d.last_error(), None);
+    let mut want = Context::new();
+    want.set_font("italic 2em serif");
+    let w = want.measure_text("Hello").width;
+    want.fill_text(&format!("{} {}", want.font(), w), 9.0, 99.0, None);
+    assert_eq!(x.pixmap().unwrap().data(), want.pixmap().unwrap().data());
+}
+
+#[test]
+fn math_sin_is_v8s() {
+    // 0.9% of the photon dweet's sin arguments differ in the last bit between libm and V8;
+    // the engine's Math.sin and S are V8's (src/jsmath.rs).
+    let (d, x) = js("x.fillRect(0,0,S===Math.sin?S(1e6)*1e3:0,1)");
+    assert_eq!(d.last_error(), None);
+    let mut want = Context::new();
+    want.fill_rect(0.0, 0.0, dweet::jsmath::sin(1e6) * 1e3, 1.0);
+    assert_eq!(x.pixmap().unwrap().data(), want.pixmap().unwrap().data());
+}

@@ -192,11 +192,36 @@
   accessor(P, "imageSmoothingEnabled", function () { return N.getNum("imageSmoothingEnabled") !== 0; },
     function (v) { N.setSmoothing(!!v); });
 
+  // --- text (src/canvas/text.rs) --------------------------------------------------------------
+  accessor(P, "font", function () { return N.getStr("font"); }, function (v) { N.setFont(String(v)); });
+  accessor(P, "textAlign", function () { return N.getStr("textAlign"); },
+    function (v) { N.setTextAlign(String(v)); });
+  accessor(P, "textBaseline", function () { return N.getStr("textBaseline"); },
+    function (v) { N.setTextBaseline(String(v)); });
+  function TextMetrics() { throw new TypeError("Illegal constructor"); }
+  var metricNames = ["width", "actualBoundingBoxLeft", "actualBoundingBoxRight",
+    "actualBoundingBoxAscent", "actualBoundingBoxDescent", "fontBoundingBoxAscent",
+    "fontBoundingBoxDescent"];
+  method(P, "fillText", function fillText(s, a, b, m) {
+    own(this); need(arguments, 3, "fillText", ctxName);
+    N.fillText(String(s), +a, +b, arguments.length > 3 ? +m : NaN);
+  });
+  method(P, "strokeText", function strokeText(s, a, b, m) {
+    own(this); need(arguments, 3, "strokeText", ctxName);
+    N.strokeText(String(s), +a, +b, arguments.length > 3 ? +m : NaN);
+  });
+  method(P, "measureText", function measureText(s) {
+    own(this); need(arguments, 1, "measureText", ctxName);
+    var v = N.measureText(String(s)), m = Object.create(TextMetrics.prototype);
+    metricNames.forEach(function (k, i) { def(m, k, { value: v[i], enumerable: true }); });
+    return m;
+  });
+
   // Properties the Rust context does not have yet: reading gives the browser's default;
   // setting another value records the missing API and throws (see H.missing).
   var unbound = {
     shadowBlur: 0, shadowColor: "rgba(0, 0, 0, 0)", shadowOffsetX: 0, shadowOffsetY: 0,
-    filter: "none", font: "10px sans-serif", textAlign: "start", textBaseline: "alphabetic",
+    filter: "none",
     direction: "inherit", lineDashOffset: 0, imageSmoothingQuality: "low", letterSpacing: "0px",
     wordSpacing: "0px", fontKerning: "auto", fontStretch: "normal", fontVariantCaps: "normal",
     textRendering: "auto",
@@ -209,7 +234,7 @@
     });
   });
   ["createLinearGradient", "createRadialGradient", "createConicGradient", "createPattern", "clip",
-    "isPointInPath", "isPointInStroke", "fillText", "strokeText", "measureText", "quadraticCurveTo",
+    "isPointInPath", "isPointInStroke", "quadraticCurveTo",
     "bezierCurveTo", "arcTo", "roundRect", "getTransform", "drawFocusIfNeeded",
     "getContextAttributes"].forEach(function (k) {
     method(P, k, function () { missing("x." + k); });

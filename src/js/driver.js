@@ -10,6 +10,7 @@
 
   G.c = B.c;
   G.x = B.x;
+  Math.sin = function sin(v) { return N.sin(+v); }; // V8's bits (src/jsmath.rs)
   G.S = Math.sin;
   G.C = Math.cos;
   G.T = Math.tan;

@@ -118,6 +118,9 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             "fillStyle" => css_of(s.fill.color()),
             "strokeStyle" => css_of(s.stroke.color()),
             "globalCompositeOperation" => s.composite.name().to_string(),
+            "font" => x.font(),
+            "textAlign" => x.text_align().to_string(),
+            "textBaseline" => x.text_baseline().to_string(),
             "lineCap" => match s.line_cap {
                 LineCap::Butt => "butt",
                 LineCap::Round => "round",
@@ -133,6 +136,32 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             _ => String::new(),
         }
     });
+    // Text (src/canvas/text.rs). maxWidth arrives as NaN when it was not given.
+    f!("setFont", |x, v: String| x.set_font(&v));
+    f!("setTextAlign", |x, v: String| x.set_text_align(&v));
+    f!("setTextBaseline", |x, v: String| x.set_text_baseline(&v));
+    f!("fillText", |x, s: String, a: f64, b: f64, m: f64| x
+        .fill_text(&s, a, b, (!m.is_nan()).then_some(m)));
+    f!("strokeText", |x, s: String, a: f64, b: f64, m: f64| x
+        .stroke_text(&s, a, b, (!m.is_nan()).then_some(m)));
+    f!("measureText", |x, s: String| {
+        let m = x.measure_text(&s);
+        vec![
+            m.width,
+            m.actual_bounding_box_left,
+            m.actual_bounding_box_right,
+            m.actual_bounding_box_ascent,
+            m.actual_bounding_box_descent,
+            m.font_bounding_box_ascent,
+            m.font_bounding_box_descent,
+        ]
+    });
+    // V8's Math.sin (src/jsmath.rs), so `S` and `Math.sin` give Chrome's bits, not the C
+    // library's.
+    n.set(
+        "sin",
+        Function::new(ctx.clone(), |v: f64| crate::jsmath::sin(v))?,
+    )?;
     f!("width", |x| x.canvas_width() as f64);
     f!("height", |x| x.canvas_height() as f64);
     f!("setWidth", |x, v: f64| x.set_canvas_width(v));
