@@ -36,6 +36,8 @@ pub mod progress;
 pub mod registry;
 pub mod runner;
 pub mod settings;
+#[cfg(feature = "js")]
+pub mod verify;
 #[cfg(feature = "window")]
 pub mod window;
 

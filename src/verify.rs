@@ -106,7 +106,8 @@ pub fn verify(cfg: &VerifyConfig) -> Result<VerifyReport> {
         if cfg.frames.binary_search(&n).is_err() {
             continue;
         }
-        let js_error = report.error.clone();
+        // A panic in the host, or the JavaScript's own error (the JS dweet's status).
+        let js_error = report.error.clone().or_else(|| theirs.status());
         let (a, b) = (size(&ours), size(&theirs));
         let check = if a != b {
             FrameCheck {

@@ -46,6 +46,10 @@ pub enum Command {
     ///
     /// Example: dweet corpus --frames 120 --json
     Corpus(crate::cli::corpus::CorpusArgs),
+    /// Run a registered dweet's JavaScript and its Rust port side by side and compare frames.
+    ///
+    /// Exits 1 when a frame's PSNR is below --min-psnr. Example: dweet verify tangles
+    Verify(crate::cli::verify::VerifyArgs),
 }
 
 /// A dweet's JavaScript instead of a registered dweet (needs the `js` feature).

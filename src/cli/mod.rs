@@ -10,6 +10,7 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod verify;
 
 use crate::registry;
 use anyhow::{Context as _, Result};
@@ -51,6 +52,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Converge(a)) => converge::run(a),
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Corpus(a)) => corpus::run(a),
+        Some(Command::Verify(a)) => verify::run(a),
     }
 }
 
