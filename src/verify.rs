@@ -50,8 +50,54 @@ pub struct FrameCheck {
     pub size_mismatch: Option<((u32, u32), (u32, u32))>,
     /// The JavaScript's error at this frame, if it threw.
     pub js_error: Option<String>,
+    /// For the photon dweet: its map (`u`'s counts) against the port's, cell for cell.
+    pub map: Option<MapCheck>,
     /// Whether the frame passes.
     pub pass: bool,
+}
+
+/// The photon dweet's map on both sides.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct MapCheck {
+    /// Cells with a count in the JavaScript's `u`.
+    pub js_cells: usize,
+    /// Cells with a count in the port's map.
+    pub port_cells: usize,
+    /// The sum of the JavaScript's counts.
+    pub js_total: u64,
+    /// Cells whose counts differ (or are on one side only).
+    pub differing: usize,
+}
+
+/// The JavaScript's photon map: `u`'s own properties whose names are cell keys (`"-89,-13,-65"`).
+const JS_MAP: &str = "JSON.stringify(Object.keys(u).filter(function(k){return k.indexOf(',')>0}).map(function(k){return [k,u[k]]}))";
+
+fn map_check(js: &JsDweet, port: &crate::photon::PhotonDweet) -> Result<MapCheck> {
+    let text = js
+        .eval_string(JS_MAP)
+        .map_err(|e| anyhow::anyhow!("reading u: {e}"))?;
+    let pairs: Vec<(String, f64)> = serde_json::from_str(&text)?;
+    let mut js_map = std::collections::BTreeMap::new();
+    for (k, v) in pairs {
+        js_map.insert(k, v);
+    }
+    let port_map: std::collections::BTreeMap<String, f64> = port
+        .map()
+        .cells()
+        .into_iter()
+        .map(|(c, n)| (format!("{},{},{}", c[0], c[1], c[2]), n as f64))
+        .collect();
+    let differing = js_map
+        .iter()
+        .filter(|(k, v)| port_map.get(*k) != Some(v))
+        .count()
+        + port_map.keys().filter(|k| !js_map.contains_key(*k)).count();
+    Ok(MapCheck {
+        js_cells: js_map.len(),
+        port_cells: port_map.len(),
+        js_total: js_map.values().map(|v| *v as u64).sum(),
+        differing,
+    })
 }
 
 /// The whole comparison.
@@ -80,35 +126,80 @@ pub fn frames(spec: Option<&str>) -> Result<Vec<u64>> {
     Ok(v)
 }
 
-fn size(r: &Runner) -> (u32, u32) {
-    let x = r.context();
-    (x.canvas_width(), x.canvas_height())
+/// The port: any dweet through a [`Runner`], or the photon dweet held directly so its map can
+/// be read.
+enum Port {
+    Any(Runner),
+    Photon(Box<crate::photon::PhotonDweet>, crate::Context),
 }
 
-fn pixels(r: &Runner) -> &[u8] {
-    r.context().pixmap().map_or(&[], |p| p.data())
+impl Port {
+    fn step(&mut self, n: u64) {
+        match self {
+            Port::Any(r) => {
+                r.step();
+            }
+            Port::Photon(d, x) => {
+                x.set_frame(crate::clock::frame_of(n));
+                crate::dweet::Dweet::frame(d.as_mut(), crate::clock::t_of(n), x);
+            }
+        }
+    }
+
+    fn context(&self) -> &crate::Context {
+        match self {
+            Port::Any(r) => r.context(),
+            Port::Photon(_, x) => x,
+        }
+    }
 }
 
-/// Runs the port and the JavaScript side by side up to the last frame asked for.
+/// Runs the port and the JavaScript side by side up to the last frame asked for. For the
+/// photon dweet (its faithful model, the default) the maps are compared too, and must agree
+/// cell for cell.
 pub fn verify(cfg: &VerifyConfig) -> Result<VerifyReport> {
     let entry = registry::find(&cfg.name)?;
-    let port = (entry.build)(&cfg.settings).with_context(|| format!("building {}", cfg.name))?;
-    let js = JsDweet::new(entry.js, JsOptions::default())
+    let mut port = if cfg.name == "photon" {
+        let c = crate::photon::Config::from_settings(&cfg.settings)?;
+        Port::Photon(
+            Box::new(crate::photon::PhotonDweet::new(c)?),
+            crate::Context::new(),
+        )
+    } else {
+        let d = (entry.build)(&cfg.settings).with_context(|| format!("building {}", cfg.name))?;
+        Port::Any(Runner::new(d))
+    };
+    let mut js = JsDweet::new(entry.js, JsOptions::default())
         .with_context(|| format!("starting the engine for {}", cfg.name))?;
-    let (mut ours, mut theirs) = (Runner::new(port), Runner::new(Box::new(js)));
+    let mut x = crate::Context::new();
     let mut checks = Vec::new();
     let Some(&last) = cfg.frames.last() else {
         anyhow::bail!("--frames names no frame");
     };
     for n in 0..=last {
-        ours.step();
-        let report = theirs.step();
+        port.step(n);
+        x.set_frame(crate::clock::frame_of(n));
+        let res = crate::runner::call_guarded(|| {
+            crate::dweet::Dweet::frame(&mut js, crate::clock::t_of(n), &mut x)
+        });
         if cfg.frames.binary_search(&n).is_err() {
             continue;
         }
-        // A panic in the host, or the JavaScript's own error (the JS dweet's status).
-        let js_error = report.error.clone().or_else(|| theirs.status());
-        let (a, b) = (size(&ours), size(&theirs));
+        let js_error = res
+            .err()
+            .or_else(|| js.last_error().map(|e| e.message.clone()));
+        let map = match &port {
+            Port::Photon(d, _) => Some(map_check(&js, d)?),
+            Port::Any(_) => None,
+        };
+        let map_ok = map.as_ref().is_none_or(|m| m.differing == 0);
+        let (a, b) = (
+            (
+                port.context().canvas_width(),
+                port.context().canvas_height(),
+            ),
+            (x.canvas_width(), x.canvas_height()),
+        );
         let check = if a != b {
             FrameCheck {
                 frame: n,
@@ -116,18 +207,21 @@ pub fn verify(cfg: &VerifyConfig) -> Result<VerifyReport> {
                 max_diff: 255,
                 size_mismatch: Some((a, b)),
                 js_error,
+                map,
                 pass: false,
             }
         } else {
-            let d = diff_bytes(pixels(&ours), pixels(&theirs));
+            let px = |c: &crate::Context| c.pixmap().map_or(Vec::new(), |p| p.data().to_vec());
+            let d = diff_bytes(&px(port.context()), &px(&x));
             let (psnr, max_diff) = d.map_or((f64::INFINITY, 0), |d| (d.psnr, d.max_diff));
             FrameCheck {
                 frame: n,
                 psnr: psnr.is_finite().then_some(psnr),
                 max_diff,
                 size_mismatch: None,
-                pass: psnr >= cfg.min_psnr && js_error.is_none(),
+                pass: psnr >= cfg.min_psnr && js_error.is_none() && map_ok,
                 js_error,
+                map,
             }
         };
         checks.push(check);
@@ -160,6 +254,12 @@ pub fn format_report(r: &VerifyReport) -> String {
         );
         if let Some(((aw, ah), (bw, bh))) = f.size_mismatch {
             line += &format!(" (port {aw}x{ah}, JavaScript {bw}x{bh})");
+        }
+        if let Some(m) = &f.map {
+            line += &format!(
+                " (map: {} cells in JavaScript, {} in the port, {} differ; {} landings)",
+                m.js_cells, m.port_cells, m.differing, m.js_total
+            );
         }
         if let Some(e) = &f.js_error {
             line += &format!(" (JavaScript threw: {e})");

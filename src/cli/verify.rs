@@ -32,7 +32,10 @@ pub fn run(_a: VerifyArgs) -> Result<ExitCode> {
 pub fn run(a: VerifyArgs) -> Result<ExitCode> {
     use crate::verify::{format_report, frames, verify, VerifyConfig};
     if !(a.min_psnr.is_finite() && a.min_psnr > 0.0) {
-        anyhow::bail!("--min-psnr must be a positive number of dB, not {}", a.min_psnr);
+        anyhow::bail!(
+            "--min-psnr must be a positive number of dB, not {}",
+            a.min_psnr
+        );
     }
     let cfg = VerifyConfig {
         name: a.name.clone(),

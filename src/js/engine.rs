@@ -207,6 +207,24 @@ impl Engine {
         }
     }
 
+    /// Evaluates `src` at global scope (sloppy) and returns `String()` of its value, or the
+    /// error's text: for tools that read the dweet's state, such as `dweet verify` reading the
+    /// photon dweet's map from `u`.
+    pub fn eval_string(&self, src: &str, limit: Duration) -> Result<String, String> {
+        let wrapped = format!(
+            "String(eval({}))",
+            serde_json::to_string(src).unwrap_or_default()
+        );
+        let (o, v) = self.call(limit, |ctx| {
+            ctx.eval_with_options(wrapped.as_str(), sloppy())
+        });
+        match o {
+            Outcome::Clean => Ok(v.unwrap_or_default()),
+            Outcome::Threw { message, .. } => Err(message),
+            Outcome::TimedOut => Err("timed out".into()),
+        }
+    }
+
     /// Delivers a mouse event of `type` to the handlers; `props` as driver.js's `pointer` takes.
     pub fn pointer(&self, kind: &str, p: &PointerProps, limit: Duration) -> Outcome {
         let (o, v) = self.call(limit, |ctx| {

@@ -112,6 +112,12 @@ impl JsDweet {
         self.timed_out
     }
 
+    /// Evaluates `expr` in the dweet's global scope and returns `String()` of it, or the
+    /// error's text (for tools: `dweet verify photon` reads the map off `u` with it).
+    pub fn eval_string(&self, expr: &str) -> Result<String, String> {
+        self.engine.eval_string(expr, self.opts.frame_limit)
+    }
+
     /// The syntax error of the code, once the first frame has compiled it.
     pub fn syntax_error(&self) -> Option<&str> {
         self.syntax_error.as_deref()
