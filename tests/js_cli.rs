@@ -175,7 +175,7 @@ fn corpus_classifies_a_small_corpus() {
         r#"{"dweets":[
           {"id":1,"author":"a","code":"x.fillRect(0,0,9,9)"},
           {"id":2,"author":"b","code":"if(frame>1)nope()"},
-          {"id":3,"author":"c","code":"x.fillText('hi',9,9)"},
+          {"id":3,"author":"c","code":"x.createLinearGradient(0,0,9,9)"},
           {"id":4,"author":"d","code":"x.fillRect("}
         ]}"#,
     )
@@ -207,13 +207,13 @@ fn corpus_classifies_a_small_corpus() {
         j["counts"],
         serde_json::json!({"clean": 1, "error": 2, "missing": 1})
     );
-    assert_eq!(j["missing_apis"][0]["api"], "x.fillText");
+    assert_eq!(j["missing_apis"][0]["api"], "x.createLinearGradient");
     let d = &j["dweets"];
     assert_eq!(d[1]["error"], "ReferenceError: nope is not defined");
     assert_eq!(d[1]["error_frame"], 1);
     assert_eq!(d[3]["kind"], "syntax");
     assert_eq!(j["node"]["compared"], 4);
-    assert_eq!(j["node"]["same_outcome"], 3, "all but the missing fillText");
+    assert_eq!(j["node"]["same_outcome"], 3, "all but the missing gradient");
     let text = dweet(
         &[
             "corpus",
