@@ -333,6 +333,38 @@ fn parse_num(tok: &str) -> Option<Num> {
 
 /// Splits the arguments of a colour function into its channels and optional alpha.
 /// Legacy syntax: `a, b, c[, d]`. Modern syntax: `a b c[ / d]`.
+/// The numeric tokens of a space-separated colour function, as CSS's tokenizer cuts them:
+/// whitespace separates, and so does the end of a percentage (`66%50%` is two tokens) and a
+/// sign that cannot belong to the number before it (`5-3` is `5` and `-3`; `1e-3` is one).
+/// Chrome accepts `hsla(120 66%50%)`, which corpus dweets write.
+fn css_tokens(s: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    let mut prev = ' ';
+    for (i, ch) in s.char_indices() {
+        if ch.is_whitespace() {
+            if let Some(b) = start.take() {
+                out.push(&s[b..i]);
+            }
+        } else if (ch == '-' || ch == '+') && start.is_some() && !matches!(prev, 'e' | 'E') {
+            out.push(&s[start.unwrap()..i]);
+            start = Some(i);
+        } else if start.is_none() {
+            start = Some(i);
+        }
+        if ch == '%' {
+            if let Some(b) = start.take() {
+                out.push(&s[b..i + 1]);
+            }
+        }
+        prev = ch;
+    }
+    if let Some(b) = start {
+        out.push(&s[b..]);
+    }
+    out
+}
+
 fn split_args(inner: &str) -> Option<(Vec<&str>, Option<&str>)> {
     if inner.contains(',') {
         let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
@@ -352,7 +384,7 @@ fn split_args(inner: &str) -> Option<(Vec<&str>, Option<&str>)> {
             Some((c, a)) => (c, Some(a.trim())),
             None => (inner, None),
         };
-        let parts: Vec<&str> = chan.split_whitespace().collect();
+        let parts = css_tokens(chan);
         if parts.len() != 3
             || alpha.is_some_and(|a| a.is_empty() || a.contains(char::is_whitespace))
         {
@@ -433,6 +465,33 @@ pub fn hsl_to_rgb(h: f64, s: f64, l: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn space_separated_arguments_tokenize_as_css_does() {
+        assert_eq!(css_tokens("120 66%50%"), ["120", "66%", "50%"]);
+        assert_eq!(css_tokens(" -12.5 66%-3% "), ["-12.5", "66%", "-3%"]);
+        assert_eq!(css_tokens("1e-3 2 3"), ["1e-3", "2", "3"]);
+        assert_eq!(css_tokens("5-3 1"), ["5", "-3", "1"]);
+        // What Chrome (and @napi-rs/canvas) gives for these: #2bd42b twice, black for l < 0.
+        let g = Some(Color {
+            r: 43,
+            g: 212,
+            b: 43,
+            a: 255,
+        });
+        assert_eq!(parse_css_color("hsla(120 66%50%)"), g);
+        assert_eq!(parse_css_color("hsl(120 66% 50%)"), g);
+        assert_eq!(
+            parse_css_color("hsl(120 66%-5%)"),
+            Some(Color {
+                r: 0,
+                g: 0,
+                b: 0,
+                a: 255
+            })
+        );
+        assert_eq!(parse_css_color("hsl(120 66%50%50%)"), None);
+    }
 
     #[test]
     fn int32_like_js() {
