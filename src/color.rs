@@ -215,7 +215,13 @@ pub fn parse_css_color(s: &str) -> Option<Color> {
     }
     if let Some(open) = lower.find('(') {
         let name = lower[..open].trim_end();
-        let inner = lower[open + 1..].strip_suffix(')')?;
+        // CSS closes a function left open at the end of the string (`hsla(9 66%50%`, which
+        // corpus dweets write to save a character): Chrome accepts it.
+        let rest = &lower[open + 1..];
+        let inner = rest.strip_suffix(')').unwrap_or(rest);
+        if inner.contains(')') {
+            return None;
+        }
         return match name {
             "rgb" | "rgba" => parse_rgb_args(inner),
             "hsl" | "hsla" => parse_hsl_args(inner),
@@ -491,6 +497,26 @@ mod tests {
             })
         );
         assert_eq!(parse_css_color("hsl(120 66%50%50%)"), None);
+        // Left open at the end: closed, as CSS does (Skia gives #d4702d for this one).
+        assert_eq!(
+            parse_css_color("hsla(23.97300588214383 66%50.48%"),
+            Some(Color {
+                r: 0xd4,
+                g: 0x70,
+                b: 0x2d,
+                a: 255
+            })
+        );
+        assert_eq!(
+            parse_css_color("rgb(1,2,3"),
+            Some(Color {
+                r: 1,
+                g: 2,
+                b: 3,
+                a: 255
+            })
+        );
+        assert_eq!(parse_css_color("rgb(1,2,3))"), None);
     }
 
     #[test]
