@@ -181,14 +181,18 @@ pub fn fly(
 ) -> (u64, bool) {
     let max = limits.max_steps as f64;
     let mut steps = 0u64;
+    // Every flight after the first starts in the air (both ways back to the top of the loop
+    // leave `p` at a point tested not solid), so only the start needs the test.
+    let mut in_air = !scene.solid(p);
     loop {
         // The flight: from the air to the first landing.
         let inv = s.map(|v| 1.0 / v);
-        let mut k = if scene.solid(p) {
-            1.0 // a start inside a surface: the march's first step, whatever it reaches
-        } else {
+        let mut k = if in_air {
             first_landing(scene, p, inv)
+        } else {
+            1.0 // a start inside a surface: the march's first step, whatever it reaches
         };
+        in_air = true;
         if !(k <= max - steps as f64) {
             return (limits.max_steps, true);
         }

@@ -171,7 +171,7 @@ fn march(p: &mut [[f32; LANES]; 3], s: &[[f32; LANES]; 3], b: &Boxes, max: u64) 
     }
 }
 
-/// Traces photons `from..to` of the fast model in the scene's room, pushing the cell of every
+/// Traces photons `from..to` of the lanes model in the scene's room, pushing the cell of every
 /// landing onto `hits` (in an order that depends on the lanes; the counts do not).
 pub fn trace_range(
     scene: &Scene,
