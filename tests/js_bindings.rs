@@ -312,6 +312,28 @@ fn text_draws_and_measures_as_the_context_does() {
 }
 
 #[test]
+fn lone_surrogates_draw_as_the_replacement_character() {
+    // Rust strings cannot hold a lone UTF-16 surrogate (dweet 319 draws String.fromCharCode of
+    // any 16-bit number): the text reaches the context with U+FFFD in its place, as a browser
+    // draws it, instead of failing the call.
+    same(
+        "x.font='40px Arial';x.fillText(String.fromCharCode(55296)+'a'+String.fromCharCode(57000),50,80);u.w=x.measureText(String.fromCharCode(56000)).width;x.fillRect(0,0,u.w,5)",
+        |x| {
+            x.set_font("40px Arial");
+            x.fill_text("\u{FFFD}a\u{FFFD}", 50.0, 80.0, None);
+            let w = x.measure_text("\u{FFFD}").width;
+            x.fill_rect(0.0, 0.0, w, 5.0);
+        },
+    );
+    // A thrown string with one is shown, with U+FFFD.
+    let (d, _) = js("throw 'a'+String.fromCharCode(55296)");
+    assert_eq!(
+        d.last_error().map(|e| e.message.as_str()),
+        Some("a\u{FFFD}")
+    );
+}
+
+#[test]
 fn math_sin_is_v8s() {
     // 0.9% of the photon dweet's sin arguments differ in the last bit between libm and V8;
     // the engine's Math.sin and S are V8's (src/jsmath.rs).

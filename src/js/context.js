@@ -193,7 +193,7 @@
     function (v) { N.setSmoothing(!!v); });
 
   // --- text (src/canvas/text.rs) --------------------------------------------------------------
-  accessor(P, "font", function () { return N.getStr("font"); }, function (v) { N.setFont(String(v)); });
+  accessor(P, "font", function () { return N.getStr("font"); }, function (v) { N.setFont(H.text(v)); });
   accessor(P, "textAlign", function () { return N.getStr("textAlign"); },
     function (v) { N.setTextAlign(String(v)); });
   accessor(P, "textBaseline", function () { return N.getStr("textBaseline"); },
@@ -204,15 +204,15 @@
     "fontBoundingBoxDescent"];
   method(P, "fillText", function fillText(s, a, b, m) {
     own(this); need(arguments, 3, "fillText", ctxName);
-    N.fillText(String(s), +a, +b, arguments.length > 3 ? +m : NaN);
+    N.fillText(H.text(s), +a, +b, arguments.length > 3 ? +m : NaN);
   });
   method(P, "strokeText", function strokeText(s, a, b, m) {
     own(this); need(arguments, 3, "strokeText", ctxName);
-    N.strokeText(String(s), +a, +b, arguments.length > 3 ? +m : NaN);
+    N.strokeText(H.text(s), +a, +b, arguments.length > 3 ? +m : NaN);
   });
   method(P, "measureText", function measureText(s) {
     own(this); need(arguments, 1, "measureText", ctxName);
-    var v = N.measureText(String(s)), m = Object.create(TextMetrics.prototype);
+    var v = N.measureText(H.text(s)), m = Object.create(TextMetrics.prototype);
     metricNames.forEach(function (k, i) { def(m, k, { value: v[i], enumerable: true }); });
     return m;
   });

@@ -37,10 +37,17 @@
     return new DOMException(message, name);
   }
 
+  // A DOMString for Rust: String(v) with each lone surrogate replaced by U+FFFD, as a browser
+  // draws it (Rust strings are UTF-8, which cannot hold a lone surrogate: dweet 319 draws
+  // String.fromCharCode of any 16-bit number).
+  function text(v) {
+    return String(v).toWellFormed();
+  }
+
   // fillStyle/strokeStyle take a DOMString (or a gradient/pattern, which we lack).
   function styleString(v) {
     if (typeof v === "symbol") throw new TypeError("Cannot convert a Symbol value to a string");
-    return String(v);
+    return text(v);
   }
 
   // ImageData: width, height and a Uint8ClampedArray of straight RGBA.
@@ -171,7 +178,7 @@
   function describe(e) {
     var text;
     try {
-      text = String(e);
+      text = String(e).toWellFormed();
     } catch (e2) {
       text = "Uncaught exception (String() of it threw too)";
     }
@@ -179,7 +186,7 @@
   }
 
   var H = {
-    need: need, missing: missing, domError: domError, styleString: styleString,
+    need: need, missing: missing, domError: domError, styleString: styleString, text: text,
     ImageData: ImageData, wrapImageData: wrapImageData, makeStyle: makeStyle, events: events,
     describe: describe, MissingApiError: MissingApiError, DOMException: DOMException,
   };

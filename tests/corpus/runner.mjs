@@ -13,11 +13,15 @@
 //   `S`/`C`/`T` the realm's Math.sin/cos/tan, `R` the site's function text, `time`, `frame` and
 //   `FPS` the page's globals. Assigning c.width/c.height clears the bitmap and resets the context
 //   state: @napi-rs/canvas does that itself, with the browser's number conversion (selftest.mjs).
-// - `u` is made as the page makes it: the code is pasted into a global script
-//   `function u(t) { CODE }` (so anything after a `}` of the dweet's own runs once at load: the
-//   `...}{init}` idiom), then `src = (u+"").replace(/(function u\(t\) {|}$)/g, "")` and
-//   `u = new Function("t", src)`: sloppy, at global scope, by the realm's own Function, with the
-//   page's whitespace in its source text. When the code does not compile, the site's fallback
+// - `u` is made as the page's `newCode(code)` makes it (dweet.html at lionleaf/dwitter master,
+//   which calls `newCode(src)` with the dweet's code on load): `eval("function u(t) {\n" + code
+//   + "\n}")`, a direct sloppy eval inside a function at global scope, whose result becomes the
+//   global `u`. So `u` inside the body is that function's local binding: a dweet that reassigns
+//   `u` (`for(u=0;...)`) keeps running, as the page's own comment says (its older form,
+//   `u = new Function("t", src)`, broke them: "u is not a function" from the second frame).
+//   Code after a `}` of the dweet's own runs once at load, before the first frame (the
+//   `...}{init}` idiom), and the parameter `code` is visible to the dweet, as on the site. This
+//   is the form src/js/driver.js uses. When the code does not compile, the site's fallback
 //   (newCode's catch) applies: `u` becomes a function that throws that error, every frame.
 // - Math.random is seeded by evaluating src/js/prelude.js, the same file the Rust engine runs, in
 //   the dweet's realm and calling it with the seed before the first frame.
@@ -79,16 +83,10 @@ const PAGE_GLOBALS =
   'var time = 0, frame = 0, FPS = 60;';
 
 /**
- * The script the page is served with, around the dweet (dweet.html: `function u(t) {` on a line
- * indented by 4, the code indented by 6, `}` indented by 4). Its whitespace is part of u's source
- * text, which a few dweets read (`(u+1)[i]`, `fillText(u+'')`).
+ * The page's `newCode`, evaluated in the dweet's realm (the same text as src/js/driver.js's):
+ * called with the code, it returns the new `u`.
  */
-export function pageTemplate(code) {
-  return '    function u(t) {\n      ' + code + '\n    }';
-}
-
-/** The page's next lines: u recompiled from its own source, minus the header and last brace. */
-const RECOMPILE = 'let src = (u + "").replace(/(function u\\(t\\) {|}$)/g, "");\nu = new Function("t", src);';
+const NEW_CODE = '(function (code) {\n  eval("function u(t) {\\n" + code + "\\n}");\n  return u;\n})';
 
 /** The page's loop body, run in the dweet's realm on its globals (a dweet that sets frame moves it). */
 const LOOP_BODY = new vm.Script(
@@ -261,11 +259,17 @@ export class CorpusRunner {
     );
 
     try {
-      // The page's own two steps, in the dweet's realm: the dweet is pasted into a global
-      // `function u(t) {...}` (so code after a `}` of its own, the `...}{P=[f=1]` idiom, runs once
-      // at load, before the first frame), and u is then recompiled from its source text.
-      vm.runInContext(pageTemplate(code), g, { filename: 'dweet-page', timeout: this.timeoutMs });
-      vm.runInContext(RECOMPILE, g, { filename: 'dweet-page' });
+      // The page's newCode(code) in the dweet's realm: the eval declares u (and runs any code
+      // after a `}` of the dweet's own, once, before the first frame); it becomes the global u.
+      const newCode = vm.runInContext(NEW_CODE, g, { filename: 'dweet-page' });
+      g.__dweetNewCode = newCode;
+      g.__dweetCode = code;
+      try {
+        vm.runInContext('u = __dweetNewCode(__dweetCode)', g, { filename: 'dweet-page', timeout: this.timeoutMs });
+      } finally {
+        delete g.__dweetNewCode;
+        delete g.__dweetCode;
+      }
       this.loadError = null;
     } catch (e) {
       // Code that does not compile: the site's fallback (newCode's catch) makes u throw that

@@ -57,15 +57,22 @@ test('implicit globals and u properties persist across frames, and never leak to
   assert.equal(typeof globalThis.k, 'undefined', 'a dweet global leaked into Node');
 });
 
-test('u is made as the page makes it: new Function("t", src) of the realm, sloppy, at global scope', () => {
-  const code = 'u.src=u+"";u.sloppy=(function(){return this})()===globalThis;u.realm=u instanceof Function;with(x)fillStyle="red",fillRect(0,0,2,2)';
+test('u is made as the page\'s newCode makes it: a direct eval of function u(t), sloppy, at global scope', () => {
+  const code = 'u.src=u+"";u.sloppy=(function(){return this})()===globalThis;u.realm=u instanceof Function;u.code=typeof code;with(x)fillStyle="red",fillRect(0,0,2,2)';
   const r = run(code);
-  // src is the page's `function u(t) {` template with its header and last brace cut: its
-  // whitespace (a newline, 6 spaces; a newline, 4 spaces) is in the source text dweets can read.
-  assert.equal(r.global.u.src, `function anonymous(t\n) {\n\n      ${code}\n    \n}`);
+  // u's source text is the eval's `function u(t) {` line, the code, and the closing brace.
+  assert.equal(r.global.u.src, `function u(t) {\n${code}\n}`);
   assert.equal(r.global.u.sloppy, true);
   assert.equal(r.global.u.realm, true);
+  assert.equal(r.global.u.code, 'string', "newCode's parameter is visible to the dweet");
   assert.deepEqual(pixel(r, 1, 1), [255, 0, 0, 255], 'with(x) found the context members');
+});
+
+test('a dweet that reassigns u keeps running (u in the body is the eval\'s local binding)', () => {
+  const r = run('for(u=3;u--;)x.fillRect(frame,u,1,1)', 4);
+  assert.equal(r.firstError, null);
+  assert.equal(typeof r.global.u, 'function');
+  assert.equal(pixel(r, 4, 2)[3], 255, 'the fourth frame drew');
 });
 
 test('code after a closing brace of the dweet runs once at load, before the first frame (the }{ idiom)', () => {
