@@ -1,4 +1,5 @@
-//! The march kernels: the fast model's closed-form flights and the lanes model's f32 lanes against the scalar f64 kernel (`ideal`, the
+//! The march kernels: the fast model's closed-form flights (photon by photon, and four at a time
+//! in AVX2 lanes) and the lanes model's f32 lanes against the scalar f64 kernel (`ideal`, the
 //! model it mirrors), and the faithful `dweet` model, in march steps per second.
 //!
 //! Run: `cargo bench --bench march -- --warm-up-time 1 --measurement-time 3`.
@@ -56,6 +57,24 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
+
+    #[cfg(target_arch = "x86_64")]
+    if dweet::photon::models::fast_x4::available() {
+        use dweet::photon::models::fast_x4;
+        g.bench_function("fast_closed_form_x4_avx2_2048_photons", |b| {
+            b.iter(|| {
+                hits.clear();
+                black_box(fast_x4::trace_range(
+                    &s,
+                    0,
+                    0,
+                    PHOTONS,
+                    Limits::default(),
+                    &mut hits,
+                ))
+            })
+        });
+    }
 
     hits.clear();
     let steps = lanes::trace_range(&s, 0, 0, PHOTONS, Limits::default(), &mut hits).steps;

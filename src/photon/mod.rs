@@ -270,7 +270,7 @@ impl PhotonDweet {
             ModelKind::Fast => {
                 let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
                 self.trace_batches(n, |from, to, hits| {
-                    let t = models::fast::trace_range(&scene, seed, from, to, limits, hits);
+                    let t = models::fast::trace(&scene, seed, from, to, limits, hits);
                     (t.steps, t.capped)
                 })
             }

@@ -145,6 +145,33 @@ pub fn first_landing(scene: &Scene, p: Vec3, inv: Vec3) -> f64 {
     }
 }
 
+/// Traces photons `from..to` of the fast model the fastest exact way this CPU has:
+/// [`fast_x4`](super::fast_x4), four photons at a time, when it has AVX2 and the environment
+/// variable `DWEET_FAST_SCALAR` is not set; else [`trace_range`], photon by photon. The same
+/// landings, steps and caps either way; only the order of `hits` differs.
+pub fn trace(
+    scene: &Scene,
+    seed: u64,
+    from: u64,
+    to: u64,
+    limits: Limits,
+    hits: &mut Vec<Cell>,
+) -> Tally {
+    #[cfg(target_arch = "x86_64")]
+    if !scalar_forced() {
+        if let Some(t) = super::fast_x4::trace_range(scene, seed, from, to, limits, hits) {
+            return t;
+        }
+    }
+    trace_range(scene, seed, from, to, limits, hits)
+}
+
+/// Whether `DWEET_FAST_SCALAR` asks for the photon-by-photon loop (read once).
+pub fn scalar_forced() -> bool {
+    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FORCED.get_or_init(|| std::env::var_os("DWEET_FAST_SCALAR").is_some_and(|v| !v.is_empty()))
+}
+
 /// Traces photons `from..to` of the fast model in the scene's room, pushing the cell of every
 /// landing onto `hits`, photon by photon.
 pub fn trace_range(

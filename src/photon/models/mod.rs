@@ -9,7 +9,8 @@
 //! - [`ideal`]: a unit step in a uniformly random direction, with a uniformly random depth at
 //!   the first landing: the write-up's analysis, which should give Lambert's law.
 //! - [`fast`]: `ideal` with each flight between two landings solved in closed form instead of
-//!   marched (the same random numbers; `ideal` is its step-by-step reference).
+//!   marched (the same random numbers; `ideal` is its step-by-step reference). [`fast_x4`] runs
+//!   it four photons at a time in AVX2 lanes when the CPU has them, with the same landings.
 //! - [`lanes`]: `ideal`'s random numbers with f32 positions, marched eight photons at a time in
 //!   SSE lanes: the march kernel at full speed, and the measured case of f32 against f64.
 //!
@@ -18,6 +19,8 @@
 pub mod cube;
 pub mod dweet;
 pub mod fast;
+#[cfg(target_arch = "x86_64")]
+pub mod fast_x4;
 pub mod ideal;
 pub mod lanes;
 
