@@ -57,6 +57,35 @@ pub trait CellMap: Send + Sync + std::fmt::Debug {
     fn total(&self) -> u64;
     /// A short name for messages and benchmarks.
     fn kind(&self) -> &'static str;
+    /// The geometry of a dense grid, for a tracer that makes a [`Batch`]'s indices itself
+    /// (the fast model's lanes); `None` for a map without one.
+    fn grid_index(&self) -> Option<GridIndex> {
+        None
+    }
+}
+
+/// Where a [`DenseGrid`] keeps each cell: its key range and its row-major layout (x fastest).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GridIndex {
+    /// The lowest key on each axis.
+    pub lo: Cell,
+    /// Cells on each axis.
+    pub dims: [u32; 3],
+}
+
+impl GridIndex {
+    /// The index of `cell` in the grid, if it is inside.
+    #[inline]
+    pub fn index(&self, c: Cell) -> Option<u32> {
+        let x = c[0].wrapping_sub(self.lo[0]) as u32;
+        let y = c[1].wrapping_sub(self.lo[1]) as u32;
+        let z = c[2].wrapping_sub(self.lo[2]) as u32;
+        if x < self.dims[0] && y < self.dims[1] && z < self.dims[2] {
+            Some((z * self.dims[1] + y) * self.dims[0] + x)
+        } else {
+            None
+        }
+    }
 }
 
 /// One traced batch's landings, prepared by a map ([`CellMap::prepare`]): grid indices for the
@@ -244,6 +273,13 @@ impl CellMap for DenseGrid {
 
     fn kind(&self) -> &'static str {
         "dense grid"
+    }
+
+    fn grid_index(&self) -> Option<GridIndex> {
+        Some(GridIndex {
+            lo: self.lo,
+            dims: self.dims.map(|d| d as u32),
+        })
     }
 }
 

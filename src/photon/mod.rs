@@ -269,6 +269,24 @@ impl PhotonDweet {
             ModelKind::Ideal => self.trace_scalar(n, IdealModel::new),
             ModelKind::Fast => {
                 let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
+                #[cfg(target_arch = "x86_64")]
+                if let Some(g) = self.map.grid_index() {
+                    use models::fast_x4;
+                    if fast_x4::available() && !models::fast::scalar_forced() {
+                        // The lanes write the grid's indices themselves (no prepare pass).
+                        return self.trace_batches_with(n, |from, to, _| {
+                            let mut b = map::Batch {
+                                indices: Vec::with_capacity(3 * (to - from) as usize),
+                                cells: Vec::new(),
+                            };
+                            let t = fast_x4::trace_range_indexed(
+                                &scene, seed, from, to, limits, g, &mut b,
+                            )
+                            .expect("AVX2 was checked");
+                            (b, t.steps, t.capped)
+                        });
+                    }
+                }
                 self.trace_batches(n, |from, to, hits| {
                     let t = models::fast::trace(&scene, seed, from, to, limits, hits);
                     (t.steps, t.capped)
@@ -367,6 +385,20 @@ impl PhotonDweet {
         n: u64,
         run: impl Fn(u64, u64, &mut Vec<march::Cell>) -> (u64, u64) + Sync,
     ) {
+        self.trace_batches_with(n, |from, to, grid| {
+            let mut hits = Vec::with_capacity(4 * (to - from) as usize);
+            let (steps, capped) = run(from, to, &mut hits);
+            (grid.prepare(hits), steps, capped)
+        })
+    }
+
+    /// [`trace_batches`](Self::trace_batches) with `run` making each batch's
+    /// [`map::Batch`] itself (from the map it is given), with (steps, capped).
+    fn trace_batches_with(
+        &mut self,
+        n: u64,
+        run: impl Fn(u64, u64, &dyn CellMap) -> (map::Batch, u64, u64) + Sync,
+    ) {
         let first = self.emitted;
         let batches: Vec<(u64, u64)> = (0..n.div_ceil(BATCH))
             .map(|b| (first + b * BATCH, (first + n).min(first + (b + 1) * BATCH)))
@@ -376,11 +408,7 @@ impl PhotonDweet {
             let grid: &dyn CellMap = map.as_ref();
             let results: Vec<(map::Batch, u64, u64)> = batches
                 .par_iter()
-                .map(|&(from, to)| {
-                    let mut hits = Vec::with_capacity(4 * (to - from) as usize);
-                    let (steps, capped) = run(from, to, &mut hits);
-                    (grid.prepare(hits), steps, capped)
-                })
+                .map(|&(from, to)| run(from, to, grid))
                 .collect();
             let (hits, tallies): (Vec<_>, Vec<_>) =
                 results.into_iter().map(|(h, s, c)| (h, (s, c))).unzip();

@@ -33,6 +33,7 @@
 
 use super::fast::Tally;
 use super::PhotonRng;
+use crate::photon::map::{Batch, GridIndex};
 use crate::photon::march::{cell_of, Cell, Limits};
 use crate::photon::scene::Scene;
 use std::arch::x86_64::*;
@@ -56,6 +57,51 @@ pub fn trace_range(
     limits: Limits,
     hits: &mut Vec<Cell>,
 ) -> Option<Tally> {
+    chunked(scene, seed, from, to, limits, &mut Out::Cells(hits))
+}
+
+/// [`trace_range`] for a dense grid: the landings go straight into `out` as the grid's indices
+/// (what [`CellMap::prepare`](crate::photon::map::CellMap::prepare) would make of their cells),
+/// with the cells outside the grid, if any, in `out.cells`.
+pub fn trace_range_indexed(
+    scene: &Scene,
+    seed: u64,
+    from: u64,
+    to: u64,
+    limits: Limits,
+    grid: GridIndex,
+    out: &mut Batch,
+) -> Option<Tally> {
+    chunked(scene, seed, from, to, limits, &mut Out::Grid(grid, out))
+}
+
+/// Where the landings go.
+enum Out<'a> {
+    Cells(&'a mut Vec<Cell>),
+    Grid(GridIndex, &'a mut Batch),
+}
+
+impl Out<'_> {
+    /// One landing, the plain way.
+    fn push(&mut self, c: Cell) {
+        match self {
+            Out::Cells(v) => v.push(c),
+            Out::Grid(g, b) => match g.index(c) {
+                Some(i) => b.indices.push(i),
+                None => b.cells.push(c),
+            },
+        }
+    }
+}
+
+fn chunked(
+    scene: &Scene,
+    seed: u64,
+    from: u64,
+    to: u64,
+    limits: Limits,
+    out: &mut Out,
+) -> Option<Tally> {
     if !available() {
         return None;
     }
@@ -63,11 +109,26 @@ pub fn trace_range(
     // In chunks, so the table of seeds stays small (and in cache) whatever the range.
     for start in (from..to).step_by(CHUNK as usize) {
         // SAFETY: the CPU has AVX2, checked just above.
-        let t = unsafe { run(scene, seed, start, to.min(start + CHUNK), limits, hits) };
+        let t = unsafe { run(scene, seed, start, to.min(start + CHUNK), limits, out) };
         tally.steps += t.steps;
         tally.capped += t.capped;
     }
     Some(tally)
+}
+
+/// Appends the lanes of `bits` of four values to `v`, in lane order, without a branch per lane.
+#[inline]
+fn compress<T: Copy>(v: &mut Vec<T>, vals: [T; 4], bits: i32) {
+    v.reserve(4);
+    let len = v.len();
+    let spare = v.spare_capacity_mut();
+    let mut j = 0;
+    for (i, x) in vals.into_iter().enumerate() {
+        spare[j].write(x);
+        j += (bits >> i) as usize & 1;
+    }
+    // SAFETY: the first `j` spare slots were written just above.
+    unsafe { v.set_len(len + j) };
 }
 
 /// `[f(0), f(1), f(2)]`, written out (a closure here would not be inlined into the AVX2 code).
@@ -210,10 +271,9 @@ fn sphere(s: &mut [__m256i; 4], need: __m256d) -> [__m256d; 3] {
     let one = splat(1.0);
     let (mut x, mut y, mut ss) = (splat(0.0), splat(0.0), one);
     let mut pending = need;
-    // Two rounds without asking (a lane needs a third 4.6% of the time), so the loop's exit
-    // is a branch the CPU can predict.
+    // The first round without asking whether any lane needs it (nearly always one does).
     for round in 0..64 {
-        if round >= 2 && !any(pending) {
+        if round >= 1 && !any(pending) {
             break;
         }
         let (a, b) = (signed(s, pending), signed(s, pending));
@@ -332,14 +392,7 @@ static RANKS: Ranks = {
 
 /// The lane loop (see the module comment).
 #[target_feature(enable = "avx2")]
-fn run(
-    scene: &Scene,
-    seed: u64,
-    from: u64,
-    to: u64,
-    limits: Limits,
-    hits: &mut Vec<Cell>,
-) -> Tally {
+fn run(scene: &Scene, seed: u64, from: u64, to: u64, limits: Limits, out: &mut Out) -> Tally {
     if from >= to {
         return Tally::default();
     }
@@ -441,24 +494,57 @@ fn run(
                     store(&mut at[a], p[a]);
                 }
                 for i in (0..4).filter(|i| hit_bits & (1 << i) != 0) {
-                    hits.push(cell_of([at[0].0[i], at[1].0[i], at[2].0[i]]));
+                    out.push(cell_of([at[0].0[i], at[1].0[i], at[2].0[i]]));
                 }
             } else {
-                for a in 0..3 {
-                    let t = _mm_xor_si128(_mm256_cvttpd_epi32(p[a]), _mm_set1_epi32(-1));
-                    // SAFETY: `cells[a]` is four i32s.
-                    unsafe { _mm_storeu_si128(cells[a].as_mut_ptr() as *mut __m128i, t) };
+                let key = three!(|a| _mm_xor_si128(_mm256_cvttpd_epi32(p[a]), _mm_set1_epi32(-1)));
+                match out {
+                    Out::Cells(v) => {
+                        for a in 0..3 {
+                            // SAFETY: `cells[a]` is four i32s.
+                            unsafe {
+                                _mm_storeu_si128(cells[a].as_mut_ptr() as *mut __m128i, key[a])
+                            };
+                        }
+                        let c = |i: usize| [cells[0][i], cells[1][i], cells[2][i]];
+                        compress(v, [c(0), c(1), c(2), c(3)], hit_bits);
+                    }
+                    Out::Grid(g, b) => {
+                        // The grid's index, as GridIndex::index computes it, when every
+                        // landing is inside the grid; the plain way otherwise.
+                        let flip = _mm_set1_epi32(i32::MIN);
+                        let mut inside = _mm_set1_epi32(-1);
+                        let off = three!(|a| _mm_sub_epi32(key[a], _mm_set1_epi32(g.lo[a])));
+                        for a in 0..3 {
+                            let lt = _mm_cmplt_epi32(
+                                _mm_xor_si128(off[a], flip),
+                                _mm_xor_si128(_mm_set1_epi32(g.dims[a] as i32), flip),
+                            );
+                            inside = _mm_and_si128(inside, lt);
+                        }
+                        let all_in = _mm_movemask_ps(_mm_castsi128_ps(inside)) & hit_bits;
+                        if all_in == hit_bits {
+                            let dx = _mm_set1_epi32(g.dims[0] as i32);
+                            let dy = _mm_set1_epi32(g.dims[1] as i32);
+                            let zy = _mm_add_epi32(_mm_mullo_epi32(off[2], dy), off[1]);
+                            let idx = _mm_add_epi32(_mm_mullo_epi32(zy, dx), off[0]);
+                            let mut v = [0u32; 4];
+                            // SAFETY: `v` is four u32s.
+                            unsafe { _mm_storeu_si128(v.as_mut_ptr() as *mut __m128i, idx) };
+                            compress(&mut b.indices, v, hit_bits);
+                        } else {
+                            for a in 0..3 {
+                                // SAFETY: `cells[a]` is four i32s.
+                                unsafe {
+                                    _mm_storeu_si128(cells[a].as_mut_ptr() as *mut __m128i, key[a])
+                                };
+                            }
+                            for i in (0..4).filter(|i| hit_bits & (1 << i) != 0) {
+                                out.push([cells[0][i], cells[1][i], cells[2][i]]);
+                            }
+                        }
+                    }
                 }
-                hits.reserve(4);
-                let len = hits.len();
-                let spare = hits.spare_capacity_mut();
-                let mut j = 0;
-                for i in 0..4 {
-                    spare[j].write([cells[0][i], cells[1][i], cells[2][i]]);
-                    j += (hit_bits >> i) as usize & 1;
-                }
-                // SAFETY: the first `j` spare slots were written just above.
-                unsafe { hits.set_len(len + j) };
             }
         }
 
@@ -553,6 +639,39 @@ mod tests {
                 a == b,
                 "landings differ at scale {scale}, rattles {rattles}"
             );
+        }
+    }
+
+    /// Straight into a grid's indices: what the grid's own `prepare` makes of the cells, also
+    /// for a grid too small for some landings (those stay cells).
+    #[test]
+    fn indices_are_the_grids() {
+        use crate::photon::map::{CellMap, DenseGrid};
+        if !available() {
+            return;
+        }
+        let s = Scene::dweet();
+        let (lo, hi) = s.key_bounds(2.0);
+        let small = DenseGrid::new([lo[0] + 40, lo[1], lo[2] + 3], [hi[0], hi[1] - 20, hi[2]]);
+        for (grid, outside) in [
+            (DenseGrid::new(lo, hi).unwrap(), false),
+            (small.unwrap(), true),
+        ] {
+            let mut cells = Vec::new();
+            let ta = fast::trace_range(&s, 4, 0, 20_000, Limits::default(), &mut cells);
+            let mut want = grid.prepare(cells);
+            let mut got = Batch::default();
+            let g = grid.grid_index().unwrap();
+            let tb = trace_range_indexed(&s, 4, 0, 20_000, Limits::default(), g, &mut got);
+            assert_eq!(Some(ta), tb);
+            for b in [&mut want, &mut got] {
+                b.indices.sort_unstable();
+                b.cells.sort_unstable();
+            }
+            assert!(want.indices.len() > 10_000, "{}", want.indices.len());
+            assert!(got.indices == want.indices);
+            assert_eq!(got.cells, want.cells);
+            assert_eq!(!want.cells.is_empty(), outside);
         }
     }
 
