@@ -14,6 +14,7 @@
 //! Before the arc, a straight line joins the path's last point to the arc's start; on an empty
 //! path the arc starts a new subpath instead.
 
+use super::path::PathState;
 use super::state::Matrix;
 use super::{finite, Context};
 use std::f32::consts::{FRAC_PI_2 as HALF_PI_F32, TAU as TWO_PI_F32};
@@ -31,16 +32,7 @@ impl Context {
     /// the port ignores the call instead (the path is left as it was). A zero radius or equal
     /// angles add only the line to the start point, as in Chrome.
     pub fn arc(&mut self, x: f64, y: f64, r: f64, a0: f64, a1: f64, ccw: bool) {
-        if !finite(&[x, y, r, a0, a1]) || r < 0.0 || !self.state.transform.is_invertible() {
-            return;
-        }
-        if r == 0.0 || a0 as f32 == a1 as f32 {
-            let a = a0 as f32 as f64;
-            self.line_to(x + r * a.cos(), y + r * a.sin());
-            return;
-        }
-        let (start, end) = sweep(a0 as f32, a1 as f32, ccw);
-        self.add_ellipse(x, y, r, r, 0.0, start, end);
+        self.path.arc(&self.state.transform, x, y, r, a0, a1, ccw);
     }
 
     /// `x.ellipse(x, y, rx, ry, rotation, a0, a1, ccw)`: an elliptical arc with radii `rx`,
@@ -61,48 +53,81 @@ impl Context {
         a1: f64,
         ccw: bool,
     ) {
-        if !finite(&[x, y, rx, ry, rotation, a0, a1])
-            || rx < 0.0
-            || ry < 0.0
-            || !self.state.transform.is_invertible()
-        {
+        self.path
+            .ellipse(&self.state.transform, x, y, rx, ry, rotation, a0, a1, ccw);
+    }
+}
+
+impl PathState {
+    /// [`Context::arc`] with the points mapped by `m`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn arc(&mut self, m: &Matrix, x: f64, y: f64, r: f64, a0: f64, a1: f64, ccw: bool) {
+        if !finite(&[x, y, r, a0, a1]) || r < 0.0 || !m.is_invertible() {
+            return;
+        }
+        if r == 0.0 || a0 as f32 == a1 as f32 {
+            let a = a0 as f32 as f64;
+            self.line_to(m, x + r * a.cos(), y + r * a.sin());
             return;
         }
         let (start, end) = sweep(a0 as f32, a1 as f32, ccw);
-        if rx == 0.0 || ry == 0.0 || start == end {
-            self.degenerate_ellipse(x, y, rx, ry, rotation, start, end, ccw);
-            return;
-        }
-        self.add_ellipse(x, y, rx, ry, rotation, start, end);
+        self.add_ellipse(m, x, y, r, r, 0.0, start as f64, end as f64);
     }
 
-    /// Adds the arc from `start` to `end` (already normalised) of the unit circle mapped by
-    /// the current transform * translate(x, y) * rotate(rotation) * scale(rx, ry).
+    /// [`Context::ellipse`] with the points mapped by `m`.
     #[allow(clippy::too_many_arguments)]
-    fn add_ellipse(
+    pub(crate) fn ellipse(
         &mut self,
+        m: &Matrix,
         x: f64,
         y: f64,
         rx: f64,
         ry: f64,
         rotation: f64,
-        start: f32,
-        end: f32,
+        a0: f64,
+        a1: f64,
+        ccw: bool,
     ) {
-        let m = ellipse_matrix(&self.state.transform, x, y, rx, ry, rotation);
-        let (start, end) = (start as f64, end as f64);
+        if !finite(&[x, y, rx, ry, rotation, a0, a1]) || rx < 0.0 || ry < 0.0 || !m.is_invertible()
+        {
+            return;
+        }
+        let (start, end) = sweep(a0 as f32, a1 as f32, ccw);
+        if rx == 0.0 || ry == 0.0 || start == end {
+            self.degenerate_ellipse(m, x, y, rx, ry, rotation, start, end, ccw);
+            return;
+        }
+        self.add_ellipse(m, x, y, rx, ry, rotation, start as f64, end as f64);
+    }
+
+    /// Adds the arc from `start` to `end` (already normalised) of the unit circle mapped by
+    /// `ctm` * translate(x, y) * rotate(rotation) * scale(rx, ry). A line joins the current
+    /// point to its start (or the arc starts a subpath).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn add_ellipse(
+        &mut self,
+        ctm: &Matrix,
+        x: f64,
+        y: f64,
+        rx: f64,
+        ry: f64,
+        rotation: f64,
+        start: f64,
+        end: f64,
+    ) {
+        let m = ellipse_matrix(ctm, x, y, rx, ry, rotation);
         let n = ((end - start).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
         let step = (end - start) / n as f64;
         let k = 4.0 / 3.0 * (step / 4.0).tan();
         let on = |a: f64| m.apply(a.cos(), a.sin());
-        self.path.device_line_to(on(start));
+        self.device_line_to(on(start));
         for i in 0..n {
             let a = start + step * i as f64;
             let b = if i + 1 == n { end } else { a + step };
             let (ca, sa, cb, sb) = (a.cos(), a.sin(), b.cos(), b.sin());
             let p1 = m.apply(ca - k * sa, sa + k * ca);
             let p2 = m.apply(cb + k * sb, sb - k * cb);
-            self.path.device_cubic_to(p1, p2, m.apply(cb, sb));
+            self.device_cubic_to(p1, p2, m.apply(cb, sb));
         }
     }
 
@@ -111,6 +136,7 @@ impl Context {
     #[allow(clippy::too_many_arguments)]
     fn degenerate_ellipse(
         &mut self,
+        ctm: &Matrix,
         x: f64,
         y: f64,
         rx: f64,
@@ -120,26 +146,26 @@ impl Context {
         end: f32,
         ccw: bool,
     ) {
-        let m = ellipse_matrix(&self.state.transform, x, y, rx, ry, rotation);
+        let m = ellipse_matrix(ctm, x, y, rx, ry, rotation);
         let on = |a: f32| m.apply((a as f64).cos(), (a as f64).sin());
-        self.path.device_line_to(on(start));
+        self.device_line_to(on(start));
         if (rx == 0.0 && ry == 0.0) || start == end {
             return;
         }
         if !ccw {
             let mut a = start - start % HALF_PI_F32 + HALF_PI_F32;
             while a < end {
-                self.path.device_line_to(on(a));
+                self.device_line_to(on(a));
                 a += HALF_PI_F32;
             }
         } else {
             let mut a = start - start % HALF_PI_F32;
             while a > end {
-                self.path.device_line_to(on(a));
+                self.device_line_to(on(a));
                 a -= HALF_PI_F32;
             }
         }
-        self.path.device_line_to(on(end));
+        self.device_line_to(on(end));
     }
 }
 

@@ -13,7 +13,9 @@
 
 use super::{blend, guard, Context};
 use crate::color::Color;
-use tiny_skia::{BlendMode, FillRule as SkFillRule, Path, Pixmap, PixmapPaint, Stroke, Transform};
+use tiny_skia::{
+    BlendMode, FillRule as SkFillRule, Mask, Path, Pixmap, PixmapPaint, Stroke, Transform,
+};
 
 /// `globalCompositeOperation`: the 26 operations of the Compositing and Blending spec.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -164,20 +166,22 @@ impl Context {
         self.composite_paint(path, shape, paint, transform);
     }
 
-    /// Paints `path` with a ready-made tiny-skia paint (colour or image shader, with
-    /// `globalAlpha` already folded in) under the current composite operation.
+    /// [`composite_paint`](Self::composite_paint) (in `clip.rs`) without the clipping region:
+    /// paints `path` with a ready-made tiny-skia paint under the current composite operation;
+    /// `mask` (the clip, for the operations blended directly) limits the coverage.
     ///
     /// For the operations that clear outside the shape, the shape is drawn on a transparent
     /// layer the size of its device bounds (plus a margin for anti-aliasing), the layer is
     /// composited there, and every pixel outside the layer is cleared: the same pixels as
     /// compositing a canvas-sized layer, since all five of those operations give transparent
     /// black where the source is transparent.
-    pub(crate) fn composite_paint(
+    pub(crate) fn composite_unclipped(
         &mut self,
         path: &Path,
         shape: Shape<'_>,
         mut paint: tiny_skia::Paint<'_>,
         transform: Transform,
+        mask: Option<&Mask>,
     ) {
         let op = self.state.composite;
         let Some(pixmap) = self.pixmap.as_mut() else {
@@ -194,7 +198,7 @@ impl Context {
         let non_separable = blend::is_non_separable(op);
         if !op.clears_outside() && !non_separable {
             paint.blend_mode = op.blend_mode();
-            draw(pixmap, path, &shape, &paint, transform);
+            draw(pixmap, path, &shape, &paint, transform, mask);
             return;
         }
         let bounds = device_bounds(path, &shape, transform, w, h);
@@ -208,7 +212,7 @@ impl Context {
             return;
         };
         let ts = transform.post_translate(-(x0 as f32), -(y0 as f32));
-        draw(&mut layer, path, &shape, &paint, ts);
+        draw(&mut layer, path, &shape, &paint, ts, None);
         if non_separable {
             blend::blend_layer(pixmap, &layer, x0, y0, op);
             return;
@@ -285,10 +289,17 @@ fn clear_outside(p: &mut Pixmap, (x0, y0, x1, y1): (u32, u32, u32, u32)) {
     }
 }
 
-fn draw(p: &mut Pixmap, path: &Path, shape: &Shape<'_>, paint: &tiny_skia::Paint, ts: Transform) {
+fn draw(
+    p: &mut Pixmap,
+    path: &Path,
+    shape: &Shape<'_>,
+    paint: &tiny_skia::Paint,
+    ts: Transform,
+    mask: Option<&Mask>,
+) {
     match shape {
-        Shape::Fill(rule) => p.fill_path(path, paint, *rule, ts, None),
-        Shape::Stroke(stroke) => p.stroke_path(path, paint, stroke, ts, None),
+        Shape::Fill(rule) => p.fill_path(path, paint, *rule, ts, mask),
+        Shape::Stroke(stroke) => p.stroke_path(path, paint, stroke, ts, mask),
     }
 }
 

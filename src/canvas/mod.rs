@@ -10,6 +10,10 @@
 //! - [`rect`]: `fillRect`, `clearRect`, `strokeRect`, with the fast path for aligned opaque rects;
 //! - [`path`]: the current path (`beginPath` … `fill`/`stroke`);
 //! - [`arc`]: `arc` and `ellipse`, added to the current path;
+//! - [`curves`]: `quadraticCurveTo`, `bezierCurveTo`, `arcTo`, `roundRect`;
+//! - [`path2d`]: `Path2D` objects (with [`svg_path`] for SVG path data), `isPointInPath`;
+//! - [`clip`]: the clipping region, respected by every painting operation;
+//! - [`dash`]: `setLineDash`, `lineDashOffset`, and stroking with dashes;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
 //! - [`draw_image`]: `drawImage` of the canvas onto itself;
 //! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
@@ -24,7 +28,10 @@
 
 pub mod arc;
 mod blend;
+pub mod clip;
 pub mod composite;
+pub mod curves;
+pub mod dash;
 pub mod draw_image;
 pub mod faces;
 pub mod font;
@@ -32,9 +39,11 @@ pub mod glyphs;
 mod guard;
 pub mod image;
 pub mod path;
+pub mod path2d;
 pub mod rect;
 pub mod state;
 pub mod style;
+pub mod svg_path;
 pub mod text;
 
 use tiny_skia::{Pixmap, PremultipliedColorU8};
@@ -42,6 +51,7 @@ use tiny_skia::{Pixmap, PremultipliedColorU8};
 pub use composite::CompositeOp;
 pub use image::ImageData;
 pub use path::FillRule;
+pub use path2d::Path2D;
 pub use state::{DrawState, LineCap, LineJoin, Paint};
 pub use style::{CanvasStyle, Filter};
 pub use text::{TextAlign, TextBaseline, TextMetrics};

@@ -5,9 +5,13 @@
 //! the path is kept in canvas (device) coordinates. `fill` draws it as it is. `stroke` maps it
 //! back through the inverse of the current transform and strokes it under that transform, so
 //! the line width scales with it.
+//!
+//! The building methods live on [`PathState`] with the matrix to map points by, so that a
+//! [`Path2D`](super::path2d::Path2D) (kept in user space, built under the identity) and the
+//! context's path (built under the current transform) share one implementation.
 
 use super::composite::Shape;
-use super::state::{DrawState, LineCap, LineJoin};
+use super::state::{DrawState, LineCap, LineJoin, Matrix};
 use super::{finite, Context};
 use tiny_skia::{PathBuilder, Stroke, Transform};
 
@@ -22,7 +26,16 @@ pub enum FillRule {
 }
 
 impl FillRule {
-    fn to_skia(self) -> tiny_skia::FillRule {
+    /// The rule for a `CanvasFillRule` name: `"evenodd"`, else non-zero.
+    pub fn from_name(name: &str) -> FillRule {
+        if name == "evenodd" {
+            FillRule::EvenOdd
+        } else {
+            FillRule::NonZero
+        }
+    }
+
+    pub(crate) fn to_skia(self) -> tiny_skia::FillRule {
         match self {
             FillRule::NonZero => tiny_skia::FillRule::Winding,
             FillRule::EvenOdd => tiny_skia::FillRule::EvenOdd,
@@ -69,6 +82,54 @@ impl PathState {
         );
         self.current = Some(p3);
     }
+
+    /// A quadratic Bézier from the current point (which must exist) to `p2`, in canvas space.
+    pub(crate) fn device_quad_to(&mut self, p1: (f64, f64), p2: (f64, f64)) {
+        self.builder
+            .quad_to(p1.0 as f32, p1.1 as f32, p2.0 as f32, p2.1 as f32);
+        self.current = Some(p2);
+    }
+
+    /// `moveTo(x, y)` with the point mapped by `m`. Non-finite arguments: ignored.
+    pub(crate) fn move_to(&mut self, m: &Matrix, x: f64, y: f64) {
+        if finite(&[x, y]) {
+            self.device_move_to(m.apply(x, y));
+        }
+    }
+
+    /// `lineTo(x, y)` with the point mapped by `m`. Non-finite arguments: ignored.
+    pub(crate) fn line_to(&mut self, m: &Matrix, x: f64, y: f64) {
+        if finite(&[x, y]) {
+            self.device_line_to(m.apply(x, y));
+        }
+    }
+
+    /// `closePath()`: closes the current subpath; nothing on an empty path.
+    pub(crate) fn close_path(&mut self) {
+        if self.current.is_some() {
+            self.builder.close();
+            self.current = self.start;
+        }
+    }
+
+    /// `rect(x, y, w, h)` mapped by `m`: a closed rectangle, then a new subpath at `(x, y)`.
+    /// Non-finite arguments, or a matrix that cannot be inverted: ignored (as Chrome).
+    pub(crate) fn rect(&mut self, m: &Matrix, x: f64, y: f64, w: f64, h: f64) {
+        if !finite(&[x, y, w, h]) || !m.is_invertible() {
+            return;
+        }
+        self.move_to(m, x, y);
+        self.line_to(m, x + w, y);
+        self.line_to(m, x + w, y + h);
+        self.line_to(m, x, y + h);
+        self.close_path();
+        self.move_to(m, x, y);
+    }
+
+    /// The path as tiny-skia's, or `None` when it has no segment.
+    pub(crate) fn finish(&self) -> Option<tiny_skia::Path> {
+        self.builder.clone().finish()
+    }
 }
 
 impl DrawState {
@@ -100,44 +161,25 @@ impl Context {
 
     /// `x.moveTo(x, y)`: starts a new subpath. Non-finite arguments: ignored.
     pub fn move_to(&mut self, x: f64, y: f64) {
-        if !finite(&[x, y]) {
-            return;
-        }
-        let p = self.state.transform.apply(x, y);
-        self.path.device_move_to(p);
+        self.path.move_to(&self.state.transform, x, y);
     }
 
     /// `x.lineTo(x, y)`: a line from the current point; on an empty path, a `moveTo`.
     /// Non-finite arguments: ignored.
     pub fn line_to(&mut self, x: f64, y: f64) {
-        if !finite(&[x, y]) {
-            return;
-        }
-        let p = self.state.transform.apply(x, y);
-        self.path.device_line_to(p);
+        self.path.line_to(&self.state.transform, x, y);
     }
 
     /// `x.closePath()`: closes the current subpath; the next point starts from its start.
     /// Does nothing on an empty path.
     pub fn close_path(&mut self) {
-        if self.path.current.is_some() {
-            self.path.builder.close();
-            self.path.current = self.path.start;
-        }
+        self.path.close_path();
     }
 
     /// `x.rect(x, y, w, h)`: adds a closed rectangle subpath, then a new subpath at `(x, y)`.
     /// Non-finite arguments, or a transform that cannot be inverted: ignored (as Chrome).
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
-        if !finite(&[x, y, w, h]) || !self.state.transform.is_invertible() {
-            return;
-        }
-        self.move_to(x, y);
-        self.line_to(x + w, y);
-        self.line_to(x + w, y + h);
-        self.line_to(x, y + h);
-        self.close_path();
-        self.move_to(x, y);
+        self.path.rect(&self.state.transform, x, y, w, h);
     }
 
     /// `x.fill()` with the non-zero rule.
@@ -173,8 +215,6 @@ impl Context {
         let Some(local) = path.transform(inv) else {
             return;
         };
-        let stroke = self.state.to_stroke();
-        let color = self.state.stroke.color();
-        self.paint_shape(&local, Shape::Stroke(&stroke), color, ts);
+        self.stroke_local(&local, ts);
     }
 }

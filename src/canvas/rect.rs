@@ -5,11 +5,12 @@
 //! `source-over` or `copy`, every covered pixel simply becomes the colour (and, for `copy`,
 //! every other pixel becomes transparent), so it is written straight into the pixel buffer. Its
 //! result is bit-identical to the general path (tested in `tests/integration/rects.rs`), and the
-//! two are measured against each other in `benches/fill_rect.rs`.
+//! two are measured against each other in `benches/fill_rect.rs`. With a clip set the fast path
+//! steps aside; `clearRect` clears only inside the clip, as the spec says.
 
 use super::composite::Shape;
 use super::{finite, guard, CompositeOp, Context};
-use tiny_skia::{FillRule, PathBuilder, Rect, Stroke};
+use tiny_skia::{FillRule, PathBuilder, Rect};
 
 impl Context {
     /// `x.fillRect(x, y, w, h)`. Negative sizes extend left/up; a zero size or a non-finite
@@ -53,7 +54,7 @@ impl Context {
         let op_ok = matches!(op, CompositeOp::SourceOver | CompositeOp::Copy)
             && color.a == 255
             && st.global_alpha == 1.0;
-        if !op_ok || !st.transform.is_integer_translate() {
+        if !op_ok || !st.transform.is_integer_translate() || st.clip.is_some() {
             return false;
         }
         let (x0, y0) = (x.min(x + w) + st.transform.e, y.min(y + h) + st.transform.f);
@@ -100,6 +101,7 @@ impl Context {
         let Some(p) = self.pixmap.as_mut() else {
             return;
         };
+        let mask = self.state.clip.as_ref().map(|c| c.mask());
         let mut paint = tiny_skia::Paint::default();
         paint.set_color(tiny_skia::Color::BLACK);
         paint.blend_mode = tiny_skia::BlendMode::DestinationOut;
@@ -114,7 +116,7 @@ impl Context {
             &paint,
             FillRule::Winding,
             safe.transform(),
-            None,
+            mask,
         );
     }
 
@@ -141,9 +143,7 @@ impl Context {
             pb.close();
         }
         let Some(path) = pb.finish() else { return };
-        let stroke: Stroke = self.state.to_stroke();
-        let color = self.state.stroke.color();
-        self.paint_shape(&path, Shape::Stroke(&stroke), color, ts.to_skia());
+        self.stroke_local(&path, ts.to_skia());
     }
 }
 

@@ -197,6 +197,12 @@ pub struct DrawState {
     pub text_align: TextAlign,
     /// `textBaseline`. Default: alphabetic.
     pub text_baseline: TextBaseline,
+    /// The clipping region (`clip.rs`). Default: none.
+    pub clip: Option<super::clip::Clip>,
+    /// The dash list of `setLineDash`, even length (`dash.rs`). Default: empty (solid).
+    pub line_dash: Vec<f64>,
+    /// `lineDashOffset`. Default: 0.
+    pub line_dash_offset: f64,
 }
 
 impl Default for DrawState {
@@ -215,6 +221,9 @@ impl Default for DrawState {
             font: FontSpec::default(),
             text_align: TextAlign::Start,
             text_baseline: TextBaseline::Alphabetic,
+            clip: None,
+            line_dash: Vec::new(),
+            line_dash_offset: 0.0,
         }
     }
 }

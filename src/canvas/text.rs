@@ -284,9 +284,8 @@ impl Context {
         if let Some((_, w)) = &paths.bold {
             stroke.width += *w as f32;
         }
-        let color = self.state.stroke.color();
         if let Some(p) = &paths.all {
-            self.paint_shape(p, Shape::Stroke(&stroke), color, ts);
+            self.stroke_local_with(p, ts, &stroke);
         }
     }
 

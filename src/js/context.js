@@ -82,16 +82,39 @@
         v + "' is not a valid enum value of type CanvasFillRule.");
     return v;
   }
-  method(P, "fill", function fill(rule) {
+  // fill, clip and isPointInPath take an optional Path2D first (src/js/path2d.js).
+  method(P, "fill", function fill(a, b) {
     own(this);
-    if (rule !== null && typeof rule === "object") missing("x.fill(Path2D)");
-    N.fill(fillRule(rule, "fill"));
+    var ops = H.pathOps(a);
+    if (ops) N.fillPath(ops, fillRule(b, "fill"));
+    else N.fill(fillRule(a, "fill"));
   });
   method(P, "stroke", function stroke(path) {
     own(this);
-    if (path !== undefined) missing("x.stroke(Path2D)");
-    N.stroke();
+    if (path === undefined) return N.stroke();
+    var ops = H.pathOps(path);
+    if (!ops)
+      throw new TypeError("Failed to execute 'stroke' on '" + ctxName + "': parameter 1 is not of type 'Path2D'.");
+    N.strokePath(ops);
   });
+  method(P, "clip", function clip(a, b) {
+    own(this);
+    var ops = H.pathOps(a);
+    if (ops) N.clipPath(ops, fillRule(b, "clip"));
+    else N.clip(fillRule(a, "clip"));
+  });
+  method(P, "isPointInPath", function isPointInPath(a, b, c, d) {
+    own(this);
+    var ops = H.pathOps(a);
+    if (ops) {
+      need(arguments, 3, "isPointInPath", ctxName);
+      return N.isPointInPath2d(ops, +b, +c, fillRule(d, "isPointInPath"));
+    }
+    need(arguments, 2, "isPointInPath", ctxName);
+    return N.isPointInPath(+a, +b, fillRule(c, "isPointInPath"));
+  });
+  H.installPath(P, ctxName, own, function (self, v) { N.pathOps(v); },
+    ["quadraticCurveTo", "bezierCurveTo", "arcTo", "roundRect"]);
 
   // --- state and transforms ------------------------------------------------------------------
   method(P, "save", function save() { own(this); N.save(); });
@@ -121,11 +144,18 @@
   });
   method(P, "resetTransform", function resetTransform() { own(this); N.resetTransform(); });
   method(P, "isContextLost", function isContextLost() { own(this); return false; });
-  method(P, "getLineDash", function getLineDash() { own(this); return []; });
+  // Line dashes (src/canvas/dash.rs): the list is a sequence<unrestricted double>; Rust
+  // ignores it when an entry is negative or non-finite. getLineDash returns a new array.
+  method(P, "getLineDash", function getLineDash() { own(this); return N.getLineDash(); });
   method(P, "setLineDash", function setLineDash(v) {
     own(this); need(arguments, 1, "setLineDash", ctxName);
-    if (v && v.length > 0) missing("x.setLineDash");
+    if (v === null || typeof v !== "object" || typeof v[Symbol.iterator] !== "function")
+      throw new TypeError("Failed to execute 'setLineDash' on '" + ctxName +
+        "': The provided value cannot be converted to a sequence.");
+    N.setLineDash(Array.from(v, function (e) { return +e; }));
   });
+  accessor(P, "lineDashOffset", function () { return N.getNum("lineDashOffset"); },
+    function (v) { N.setLineDashOffset(+v); });
 
   // --- images --------------------------------------------------------------------------------
   method(P, "drawImage", function drawImage(img, a, b, cc, d, e, f, g, h) {
@@ -222,7 +252,7 @@
   var unbound = {
     shadowBlur: 0, shadowColor: "rgba(0, 0, 0, 0)", shadowOffsetX: 0, shadowOffsetY: 0,
     filter: "none",
-    direction: "inherit", lineDashOffset: 0, imageSmoothingQuality: "low", letterSpacing: "0px",
+    direction: "inherit", imageSmoothingQuality: "low", letterSpacing: "0px",
     wordSpacing: "0px", fontKerning: "auto", fontStretch: "normal", fontVariantCaps: "normal",
     textRendering: "auto",
   };
@@ -233,10 +263,8 @@
       if (!same) missing("x." + k);
     });
   });
-  ["createLinearGradient", "createRadialGradient", "createConicGradient", "createPattern", "clip",
-    "isPointInPath", "isPointInStroke", "quadraticCurveTo",
-    "bezierCurveTo", "arcTo", "roundRect", "getTransform", "drawFocusIfNeeded",
-    "getContextAttributes"].forEach(function (k) {
+  ["createLinearGradient", "createRadialGradient", "createConicGradient", "createPattern",
+    "isPointInStroke", "getTransform", "drawFocusIfNeeded", "getContextAttributes"].forEach(function (k) {
     method(P, k, function () { missing("x." + k); });
   });
 

@@ -50,7 +50,7 @@
   }
   ["document", "performance", "navigator", "location", "speechSynthesis", "localStorage",
     "screen", "history", "crypto"].forEach(stubObject);
-  ["Image", "Audio", "AudioContext", "webkitAudioContext", "Path2D", "OffscreenCanvas", "DOMMatrix",
+  ["Image", "Audio", "AudioContext", "webkitAudioContext", "OffscreenCanvas", "DOMMatrix",
     "requestAnimationFrame", "cancelAnimationFrame", "setTimeout", "setInterval", "clearTimeout",
     "clearInterval", "fetch", "createImageBitmap", "Blob", "alert", "btoa", "atob", "FontFace",
     "SpeechSynthesisUtterance", "MediaRecorder", "WebSocket", "Worker", "XMLHttpRequest",

@@ -1,7 +1,8 @@
 //! The QuickJS-NG engine behind a JavaScript dweet: one runtime and context per dweet, the
 //! bindings evaluated into it, Math.random seeded, and the time limit.
 //!
-//! Setup, in order: the helpers (support.js), the context and canvas bindings (context.js), the
+//! Setup, in order: the helpers (support.js), `Path2D` and the shared path methods
+//! (path2d.js), the context and canvas bindings (context.js), the
 //! page's globals and entry points (driver.js), then the seeded `Math.random` (prelude.js,
 //! called with the seed). The dweet's own code is compiled later, on the first frame, with the
 //! canvas in place, since the site's fallback form can run code at compile time.
@@ -17,6 +18,7 @@ use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 const SUPPORT_JS: &str = include_str!("support.js");
+const PATH2D_JS: &str = include_str!("path2d.js");
 const CONTEXT_JS: &str = include_str!("context.js");
 const DRIVER_JS: &str = include_str!("driver.js");
 /// The seeded `Math.random` (mulberry32), shared with the Node comparison harness.
@@ -118,6 +120,9 @@ impl Engine {
                 let native = super::native::table(&ctx, host)?;
                 let helpers: Object = run(SUPPORT_JS)?
                     .call((native.clone(),))
+                    .map_err(|e| fail(&ctx, e))?;
+                run(PATH2D_JS)?
+                    .call::<_, ()>((native.clone(), helpers.clone()))
                     .map_err(|e| fail(&ctx, e))?;
                 let bound: Object = run(CONTEXT_JS)?
                     .call((native.clone(), helpers.clone()))

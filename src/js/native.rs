@@ -4,7 +4,7 @@
 //! call of the [`Context`](crate::Context) method of the same name.
 
 use super::host::HostRef;
-use crate::canvas::{FillRule, ImageData, LineCap, LineJoin};
+use crate::canvas::{FillRule, ImageData, LineCap, LineJoin, Path2D};
 use crate::color::Color;
 use rquickjs::function::Rest;
 use rquickjs::{Ctx, Function, Object, Result, TypedArray, U8Clamped};
@@ -59,6 +59,33 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
         }
     ));
     f!("stroke", |x| x.stroke());
+    // Paths (src/canvas/{path2d,curves,clip}.rs): a Path2D arrives as its flat op list.
+    f!("pathOps", |x, ops: Vec<f64>| x.apply_path_ops(&ops));
+    f!("svgOps", |_x, s: String| crate::canvas::svg_path::ops(&s));
+    f!("fillPath", |x, ops: Vec<f64>, rule: String| x.fill_path2d(
+        &Path2D::from_ops(&ops),
+        FillRule::from_name(&rule)
+    ));
+    f!("strokePath", |x, ops: Vec<f64>| x
+        .stroke_path2d(&Path2D::from_ops(&ops)));
+    f!("clip", |x, rule: String| x
+        .clip_with(FillRule::from_name(&rule)));
+    f!("clipPath", |x, ops: Vec<f64>, rule: String| x.clip_path2d(
+        &Path2D::from_ops(&ops),
+        FillRule::from_name(&rule)
+    ));
+    f!("isPointInPath", |x, a: f64, b: f64, rule: String| x
+        .is_point_in_path(a, b, FillRule::from_name(&rule)));
+    f!("isPointInPath2d", |x,
+                           ops: Vec<f64>,
+                           a: f64,
+                           b: f64,
+                           rule: String| {
+        x.is_point_in_path2d(&Path2D::from_ops(&ops), a, b, FillRule::from_name(&rule))
+    });
+    f!("setLineDash", |x, v: Vec<f64>| x.set_line_dash(&v));
+    f!("getLineDash", |x| x.line_dash().to_vec());
+    f!("setLineDashOffset", |x, v: f64| x.set_line_dash_offset(v));
     f!("save", |x| x.save());
     f!("restore", |x| x.restore());
     f!("translate", |x, a: f64, b: f64| x.translate(a, b));
@@ -108,6 +135,7 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             "globalAlpha" => s.global_alpha,
             "lineWidth" => s.line_width,
             "miterLimit" => s.miter_limit,
+            "lineDashOffset" => s.line_dash_offset,
             "imageSmoothingEnabled" => s.image_smoothing as u8 as f64,
             _ => f64::NAN,
         }
