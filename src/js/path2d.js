@@ -90,8 +90,9 @@
       roundRect: function roundRect(a, b, w, h, radii) {
         check(this); need(arguments, 4, "roundRect", iface);
         var v = nums(arguments, 4);
+        if (!v.every(isFinite)) return; // before the radii are looked at, as the spec says
         var r = radiiOf(radii, iface);
-        if (r === null || !v.every(isFinite)) return;
+        if (r === null) return;
         emit(this, [ROUND_RECT].concat(v, r));
       },
       arc: function arc(a, b, r, a0, a1, ccw) {
