@@ -71,29 +71,35 @@ impl Context {
             return;
         };
         let (w, h) = (pixmap.width(), pixmap.height());
-        let mut shape = Mask::new(w, h).expect("the canvas has a non-empty size");
-        if let Some(path) = path {
-            let mut paint = tiny_skia::Paint::default();
-            let fill = Shape::Fill(rule.to_skia());
-            if let Some(safe) = guard::make_safe(path, &fill, ts, &mut paint, w, h) {
+        let mut paint = tiny_skia::Paint::default();
+        let fill = Shape::Fill(rule.to_skia());
+        let safe = path.and_then(|p| guard::make_safe(p, &fill, ts, &mut paint, w, h));
+        let old = self.state.clip.take();
+        let narrowing = old.is_some();
+        let mut mask = match old {
+            Some(c) => Arc::try_unwrap(c.0).unwrap_or_else(|a| (*a).clone()),
+            None => match Mask::new(w, h) {
+                Some(m) => m,
+                None => return, // a canvas with a bitmap is never empty
+            },
+        };
+        match safe {
+            // Nothing of the path near the canvas: nothing is left.
+            None => mask.clear(),
+            Some(safe) => {
                 let rule = match safe.shape(&fill) {
                     Shape::Fill(r) => r,
                     Shape::Stroke(_) => rule.to_skia(),
                 };
-                shape.fill_path(safe.path(), rule, true, safe.transform());
+                let (p, t) = (safe.path(), safe.transform());
+                if narrowing {
+                    mask.intersect_path(p, rule, true, t);
+                } else {
+                    mask.fill_path(p, rule, true, t);
+                }
             }
         }
-        let clip = match self.state.clip.take() {
-            None => shape,
-            Some(old) => {
-                let mut m = Arc::try_unwrap(old.0).unwrap_or_else(|a| (*a).clone());
-                for (d, s) in m.data_mut().iter_mut().zip(shape.data()) {
-                    *d = mul_div_255(*d, *s);
-                }
-                m
-            }
-        };
-        self.state.clip = Some(Clip(Arc::new(clip)));
+        self.state.clip = Some(Clip(Arc::new(mask)));
     }
 
     /// Paints `path` with a ready-made tiny-skia paint (colour or image shader, with
@@ -121,12 +127,6 @@ impl Context {
             keep_outside(after, &before, clip.mask());
         }
     }
-}
-
-/// `a * b / 255`, rounded.
-fn mul_div_255(a: u8, b: u8) -> u8 {
-    let v = a as u32 * b as u32 + 128;
-    ((v + (v >> 8)) >> 8) as u8
 }
 
 /// Blends `after` back towards `before` where the mask is below full coverage:
