@@ -158,10 +158,10 @@ fn missing_apis_are_named_and_thrown() {
 
 #[test]
 fn a_caught_missing_api_is_still_recorded() {
-    let mut d = JsDweet::new("try{new Path2D}catch(e){}", JsOptions::default()).unwrap();
+    let mut d = JsDweet::new("try{new OffscreenCanvas}catch(e){}", JsOptions::default()).unwrap();
     step(&mut d, &mut Context::new(), 0);
     assert_eq!(d.last_error(), None);
-    assert_eq!(d.missing_apis(), vec!["Path2D"]);
+    assert_eq!(d.missing_apis(), vec!["OffscreenCanvas"]);
 }
 
 #[test]
