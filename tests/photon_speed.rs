@@ -73,6 +73,13 @@ fn bench_json_has_its_fields() {
         // Capped photons are reported; the closed room has none.
         assert_eq!(j["capped"].as_u64(), Some(0), "{j}");
         assert!(num("display_ms") >= num("pixels_ms"));
+        // The loop that ran is named: fast's is chosen at run time (AVX2 lanes or not).
+        let kernel = j["kernel"].as_str().unwrap_or_else(|| panic!("kernel in {j}"));
+        if model == "fast" {
+            assert!(kernel.starts_with("fast"), "{kernel}");
+        } else {
+            assert_eq!(kernel, model);
+        }
     }
 }
 

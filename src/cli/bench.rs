@@ -73,8 +73,9 @@ pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()>
     use crate::photon::si;
     writeln!(
         out,
-        "model {}  threads {}  scale {}  medians of {} repeats  ({})",
+        "model {}  kernel {}  threads {}  scale {}  medians of {} repeats  ({})",
         r.model,
+        r.kernel,
         r.threads,
         r.scale,
         r.repeats,

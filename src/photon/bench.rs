@@ -107,6 +107,11 @@ pub struct BenchResult {
     /// The CPU features this build was compiled for (from `-C target-cpu`), among those that
     /// matter here.
     pub target_features: Vec<&'static str>,
+    /// The tracing loop that ran, chosen at run time: for `fast`, [`fast::kernel`]
+    /// (`"fast_x4 (AVX2 lanes)"` or `"fast (photon by photon)"`); else the model's name.
+    ///
+    /// [`fast::kernel`]: crate::photon::models::fast::kernel
+    pub kernel: &'static str,
 }
 
 /// The median of some values (the mean of the middle two for an even count); 0 for none.
@@ -277,6 +282,10 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         display_cpu_ms: (cpu.len() == total.len()).then(|| median(&cpu)),
         samples,
         target_features: target_features(),
+        kernel: match cfg.model {
+            ModelKind::Fast => crate::photon::models::fast::kernel(),
+            m => m.name(),
+        },
     })
 }
 

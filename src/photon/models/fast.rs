@@ -166,6 +166,16 @@ pub fn trace(
     trace_range(scene, seed, from, to, limits, hits)
 }
 
+/// Which loop [`trace`] runs on this machine: `"fast_x4 (AVX2 lanes)"` or
+/// `"fast (photon by photon)"` (no AVX2, or `DWEET_FAST_SCALAR` set). Printed by `dweet bench`.
+pub fn kernel() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    if !scalar_forced() && super::fast_x4::available() {
+        return "fast_x4 (AVX2 lanes)";
+    }
+    "fast (photon by photon)"
+}
+
 /// Whether `DWEET_FAST_SCALAR` asks for the photon-by-photon loop (read once).
 pub fn scalar_forced() -> bool {
     static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
