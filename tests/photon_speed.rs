@@ -74,7 +74,9 @@ fn bench_json_has_its_fields() {
         assert_eq!(j["capped"].as_u64(), Some(0), "{j}");
         assert!(num("display_ms") >= num("pixels_ms"));
         // The loop that ran is named: fast's is chosen at run time (AVX2 lanes or not).
-        let kernel = j["kernel"].as_str().unwrap_or_else(|| panic!("kernel in {j}"));
+        let kernel = j["kernel"]
+            .as_str()
+            .unwrap_or_else(|| panic!("kernel in {j}"));
         if model == "fast" {
             assert!(kernel.starts_with("fast"), "{kernel}");
         } else {

@@ -6,7 +6,8 @@
 //! default dweet's bars must be), S saves a PNG whose pixels match a headless capture of the
 //! same frame, keys pressed in a burst are all applied in order, the window survives resizes
 //! to 1x1 and past the screen's size and an unmap/map (what a minimise does without a window
-//! manager), and Esc quits with exit code 0. Without X it checks that `dweet run` says so in
+//! manager), and Esc quits with exit code 0; and that a JavaScript dweet's mouse handlers
+//! (`c.onmousemove`, `onclick`) get the real pointer. Without X it checks that `dweet run` says so in
 //! one line naming `dweet capture`, and does not panic.
 //!
 //! The X server: `DISPLAY` if set (`.ci/run` starts Xvfb on :99), otherwise an Xvfb started
@@ -293,6 +294,11 @@ struct Live {
 
 impl Live {
     fn start(x: &XServer, dir: &Path, args: &[&str]) -> Live {
+        Live::start_titled(x, dir, args, "^dweet default")
+    }
+
+    /// Starts `dweet ARGS` and waits for a visible window whose title matches `title` (a regex).
+    fn start_titled(x: &XServer, dir: &Path, args: &[&str], title: &str) -> Live {
         let mut child = Reap(
             Command::new(BIN)
                 .args(args)
@@ -328,7 +334,7 @@ impl Live {
                     .unwrap_or_default();
                 panic!("dweet exited before its window appeared on {d} ({status}): {err}");
             }
-            let ids = xdo(&d, &["search", "--onlyvisible", "--name", "^dweet default"]).ok()?;
+            let ids = xdo(&d, &["search", "--onlyvisible", "--name", title]).ok()?;
             ids.lines().next().map(str::to_string)
         });
         let live = Live {
@@ -627,6 +633,79 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
     });
     let _ = other.0.kill();
 
+    live.keys(&["Escape"]);
+    let (status, stderr) = live.exit(30);
+    assert!(
+        status.success(),
+        "Esc must quit cleanly, got {status}; stderr: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// A JavaScript dweet's mouse handlers get the window's pointer: `c.onmousemove` sees where
+/// the cursor is (in the shown frame's pixels: at 1920x1080 those are the canvas's) and a
+/// left click reaches the window's `onclick`, through the real X server's input (xdotool's
+/// XTest events), winit and the engine; the dweet draws what it was told, and S saves it.
+#[cfg(feature = "js")]
+#[test]
+fn mouse_events_reach_a_javascript_dweets_handlers() {
+    let Some(x) = x_server() else { return };
+    let dir = TempDir::new("window-mouse");
+    let code = "c.onmousemove=e=>{X=e.offsetX;Y=e.clientY};onclick=e=>{K=e.button+1};\
+                c.width|=0;x.fillRect(self.X-20,self.Y-20,40,40);self.K&&x.fillRect(0,0,30,30)";
+    let live = Live::start_titled(&x, &dir.0, &["run", "--code", code], "^dweet code");
+    live.resize(1920, 1080);
+    let (ox, oy, fw, _) = letterbox(1920, 1080).unwrap();
+    assert_eq!(
+        (ox, oy, fw),
+        (0, 0, 1920),
+        "the frame fills a 1920x1080 window"
+    );
+    let dark = |p: &tiny_skia::Pixmap, px: u32, py: u32| {
+        let c = p.pixel(px, py).unwrap();
+        c.red() < 64 && c.green() < 64 && c.blue() < 64
+    };
+    // Saves frames until one satisfies `ok` (the dweet runs at 60 Hz; an event lands between
+    // two frames), failing after 30 s.
+    let until_saved = |what: &str, ok: &dyn Fn(&tiny_skia::Pixmap) -> bool| {
+        let until = Instant::now() + Duration::from_secs(30);
+        loop {
+            live.keys(&["s"]);
+            let path = live.saved();
+            let png = tiny_skia::Pixmap::load_png(&path).expect("a readable PNG");
+            let _ = std::fs::remove_file(&path);
+            if ok(&png) {
+                return png;
+            }
+            assert!(
+                Instant::now() < until,
+                "{what}: not in the saved frame {path:?}"
+            );
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    };
+    live.xdo(&["mousemove", "--window", &live.window, "600", "400"]);
+    let png = until_saved("the square under the cursor at (600, 400)", &|p| {
+        dark(p, 600, 400)
+    });
+    assert!(
+        dark(&png, 581, 381) && dark(&png, 618, 418),
+        "the 40x40 square is centred on the cursor"
+    );
+    assert!(
+        !dark(&png, 640, 400) && !dark(&png, 600, 440),
+        "and only 40 wide"
+    );
+    assert!(!dark(&png, 10, 10), "no click yet");
+    // Moving on moves the square; a left click sets K = 1 (button 0).
+    live.xdo(&["mousemove", "--window", &live.window, "1300", "700"]);
+    until_saved("the square moved to (1300, 700)", &|p| {
+        dark(p, 1300, 700) && !dark(p, 600, 400)
+    });
+    live.xdo(&["click", "1"]); // XTest, at the pointer (with --window it would be a synthetic event)
+    until_saved("the click's mark at (10, 10)", &|p| {
+        dark(p, 10, 10) && dark(p, 1300, 700)
+    });
     live.keys(&["Escape"]);
     let (status, stderr) = live.exit(30);
     assert!(
