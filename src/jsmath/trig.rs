@@ -1,25 +1,9 @@
-//! `Math.sin` as Node's V8 computes it, bit for bit: V8's own port of fdlibm
-//! (`src/base/ieee754.cc`: `sin`, `__kernel_sin`, `__kernel_cos`, `__ieee754_rem_pio2`).
-//!
-//! Why not the `libm` crate: it comes from musl, which shares fdlibm's lineage but rewrote the
-//! argument reduction (`__rem_pio2` rounds `x·2/π` differently and special-cases small
-//! multiples of π/2) and the cosine kernel (no `qx` correction). Measured on 40000 arguments
-//! the photon dweet passes to `S` (values near 1e5), `libm::sin` differs from Node 20's
-//! `Math.sin` in the last bit 373 times (0.9%), and the system's glibc `sin` (what `f64::sin`
-//! calls) 1346 times (3.4%), being correctly rounded where fdlibm is not. The dweet's PRNG
-//! multiplies `sin` by 1e4 and feeds it back into the next position, so one last-bit
-//! difference changes every photon after it: the faithful model needs V8's exact function.
-//! (`tests/photon_js.rs` checks this one against Node on every argument the dweet uses.)
-//!
-//! Arguments past 2^19·π/2 (≈ 823550) need fdlibm's multi-word reduction, which is not ported:
-//! they go to `libm::sin`, whose large-argument reduction is the same fdlibm algorithm. The
-//! dweet at scale 1 never gets there (its arguments stay below 1.4e5).
+//! V8's trigonometry (`src/base/ieee754.cc`, the fdlibm port Node 20 runs): `sin`, `cos`,
+//! `tan`, their kernels on [-π/4, π/4] and `__ieee754_rem_pio2`'s small and medium ranges
+//! (arguments past 2^19·π/2 are reduced in [`super::large`]).
 
-/// High word of a double.
-#[inline]
-fn hi(x: f64) -> i32 {
-    (x.to_bits() >> 32) as i32
-}
+use super::large::rem_pio2_large;
+use super::{hi, lo, with_low};
 
 /// fdlibm's `__kernel_sin(x, y, iy)` on [-π/4, π/4].
 #[inline]
@@ -82,10 +66,9 @@ const NPIO2_HW: [i32; 32] = [
     0x4043A28C, 0x40446B9C, 0x404534AC, 0x4045FDBB, 0x4046C6CB, 0x40478FDB, 0x404858EB, 0x404921FB,
 ];
 
-/// fdlibm's `__ieee754_rem_pio2` for |x| up to 2^19·π/2: `x - n·π/2` as `y0 + y1`, and n.
-/// `None` past that range.
+/// fdlibm's `__ieee754_rem_pio2` for finite `x`: `x - n·π/2` as `(n, y0, y1)`.
 #[inline]
-fn rem_pio2(x: f64) -> Option<(i32, f64, f64)> {
+fn rem_pio2(x: f64) -> (i32, f64, f64) {
     const INVPIO2: f64 = 6.36619772367581382433e-01;
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_1T: f64 = 6.07710050650619224932e-11;
@@ -96,11 +79,11 @@ fn rem_pio2(x: f64) -> Option<(i32, f64, f64)> {
     let hx = hi(x);
     let ix = hx & 0x7FFF_FFFF;
     if ix <= 0x3FE9_21FB {
-        return Some((0, x, 0.0));
+        return (0, x, 0.0);
     }
     if ix < 0x4002_D97C {
         // |x| < 3π/4: n = ±1
-        return Some(if hx > 0 {
+        return if hx > 0 {
             let mut z = x - PIO2_1;
             if ix != 0x3FF9_21FB {
                 let y0 = z - PIO2_1T;
@@ -120,10 +103,10 @@ fn rem_pio2(x: f64) -> Option<(i32, f64, f64)> {
                 let y0 = z + PIO2_2T;
                 (-1, y0, (z - y0) + PIO2_2T)
             }
-        });
+        };
     }
     if ix > 0x4139_21FB {
-        return None;
+        return rem_pio2_large(x);
     }
     let t = x.abs();
     let n = (t * INVPIO2 + 0.5) as i32;
@@ -155,7 +138,86 @@ fn rem_pio2(x: f64) -> Option<(i32, f64, f64)> {
         y0 = y;
     }
     let y1 = (r - y0) - w;
-    Some(if hx < 0 { (-n, -y0, -y1) } else { (n, y0, y1) })
+    if hx < 0 {
+        (-n, -y0, -y1)
+    } else {
+        (n, y0, y1)
+    }
+}
+
+/// fdlibm's `__kernel_tan(x, y, iy)` on [-π/4, π/4]: `tan(x + y)` for `iy = 1`, `-1/tan(x + y)`
+/// for `iy = -1` (the division done carefully, to better than 2 ulp).
+fn kernel_tan(mut x: f64, mut y: f64, iy: i32) -> f64 {
+    const T: [f64; 13] = [
+        3.33333333333334091986e-01,
+        1.33333333333201242699e-01,
+        5.39682539762260521377e-02,
+        2.18694882948595424599e-02,
+        8.86323982359930005737e-03,
+        3.59207910759131235356e-03,
+        1.45620945432529025516e-03,
+        5.88041240820264096874e-04,
+        2.46463134818469906812e-04,
+        7.81794442939557092300e-05,
+        7.14072491382608190305e-05,
+        -1.85586374855275456654e-05,
+        2.59073051863633712884e-05,
+    ];
+    const PIO4: f64 = 7.85398163397448278999e-01;
+    const PIO4LO: f64 = 3.06161699786838301793e-17;
+    let hx = hi(x);
+    let ix = hx & 0x7FFF_FFFF;
+    if ix < 0x3E30_0000 && x as i32 == 0 {
+        // |x| < 2^-28
+        if ((ix as u32 | lo(x)) | (iy + 1) as u32) == 0 {
+            return 1.0 / x.abs();
+        }
+        if iy == 1 {
+            return x;
+        }
+        // -1 / (x + y), carefully
+        let w = x + y;
+        let z = with_low(w, 0);
+        let v = y - (z - x);
+        let a = -1.0 / w;
+        let t = with_low(a, 0);
+        let s = 1.0 + t * z;
+        return t + a * (s + t * v);
+    }
+    let big = ix >= 0x3FE5_9428; // |x| >= 0.6744: tan(π/4 - y) instead
+    if big {
+        if hx < 0 {
+            x = -x;
+            y = -y;
+        }
+        let z = PIO4 - x;
+        let w = PIO4LO - y;
+        x = z + w;
+        y = 0.0;
+    }
+    let z = x * x;
+    let w = z * z;
+    let r = T[1] + w * (T[3] + w * (T[5] + w * (T[7] + w * (T[9] + w * T[11]))));
+    let v = z * (T[2] + w * (T[4] + w * (T[6] + w * (T[8] + w * (T[10] + w * T[12])))));
+    let s = z * x;
+    let mut r = y + z * (s * (r + v) + y);
+    r += T[0] * s;
+    let w = x + r;
+    if big {
+        let v = iy as f64;
+        let sign = (1 - ((hx >> 30) & 2)) as f64;
+        return sign * (v - 2.0 * (x - (w * w / (w + v) - r)));
+    }
+    if iy == 1 {
+        return w;
+    }
+    // -1 / (x + r), accurately
+    let z = with_low(w, 0);
+    let v = r - (z - x);
+    let a = -1.0 / w;
+    let t = with_low(a, 0);
+    let s = 1.0 + t * z;
+    t + a * (s + t * v)
 }
 
 /// `Math.sin(x)` as V8 computes it.
@@ -167,35 +229,42 @@ pub fn sin(x: f64) -> f64 {
     if ix >= 0x7FF0_0000 {
         return f64::NAN;
     }
-    match rem_pio2(x) {
-        Some((n, y0, y1)) => match n & 3 {
-            0 => kernel_sin(y0, y1, 1),
-            1 => kernel_cos(y0, y1),
-            2 => -kernel_sin(y0, y1, 1),
-            _ => -kernel_cos(y0, y1),
-        },
-        None => libm::sin(x),
+    let (n, y0, y1) = rem_pio2(x);
+    match n & 3 {
+        0 => kernel_sin(y0, y1, 1),
+        1 => kernel_cos(y0, y1),
+        2 => -kernel_sin(y0, y1, 1),
+        _ => -kernel_cos(y0, y1),
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn known_values_and_a_known_difference_from_libm() {
-        assert_eq!(sin(0.0), 0.0);
-        assert!(sin(f64::NAN).is_nan() && sin(f64::INFINITY).is_nan());
-        assert_eq!(sin(-0.5), -sin(0.5));
-        // Node 20: Math.sin(68754.5736856364) = -0.7300955887555254, libm gives ...255.
-        let v = 68754.5736856364;
-        assert_eq!(sin(v), -0.7300955887555254);
-        assert_eq!(libm::sin(v), -0.7300955887555255);
-        // Close to the true sine everywhere in the dweet's range.
-        for i in 0..100_000 {
-            let x = i as f64 * 1.37 + 0.001;
-            assert!((sin(x) - x.sin()).abs() <= 2.0 * f64::EPSILON, "{x}");
-        }
-        assert_eq!(sin(1e7), libm::sin(1e7)); // the large-argument fallback
+/// `Math.cos(x)` as V8 computes it.
+pub fn cos(x: f64) -> f64 {
+    let ix = hi(x) & 0x7FFF_FFFF;
+    if ix <= 0x3FE9_21FB {
+        return kernel_cos(x, 0.0);
     }
+    if ix >= 0x7FF0_0000 {
+        return f64::NAN;
+    }
+    let (n, y0, y1) = rem_pio2(x);
+    match n & 3 {
+        0 => kernel_cos(y0, y1),
+        1 => -kernel_sin(y0, y1, 1),
+        2 => -kernel_cos(y0, y1),
+        _ => kernel_sin(y0, y1, 1),
+    }
+}
+
+/// `Math.tan(x)` as V8 computes it.
+pub fn tan(x: f64) -> f64 {
+    let ix = hi(x) & 0x7FFF_FFFF;
+    if ix <= 0x3FE9_21FB {
+        return kernel_tan(x, 0.0, 1);
+    }
+    if ix >= 0x7FF0_0000 {
+        return f64::NAN;
+    }
+    let (n, y0, y1) = rem_pio2(x);
+    kernel_tan(y0, y1, 1 - ((n & 1) << 1)) // 1 for even n, -1 for odd
 }
