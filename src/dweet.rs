@@ -72,18 +72,18 @@ pub fn S(v: f64) -> f64 {
     crate::jsmath::sin(v)
 }
 
-/// `C`: `Math.cos`.
+/// `C`: `Math.cos`, bit for bit as V8 computes it ([`crate::jsmath::cos`]).
 #[allow(non_snake_case)]
 #[inline]
 pub fn C(v: f64) -> f64 {
-    v.cos()
+    crate::jsmath::cos(v)
 }
 
-/// `T`: `Math.tan`.
+/// `T`: `Math.tan`, bit for bit as V8 computes it ([`crate::jsmath::tan`]).
 #[allow(non_snake_case)]
 #[inline]
 pub fn T(v: f64) -> f64 {
-    v.tan()
+    crate::jsmath::tan(v)
 }
 
 #[cfg(test)]

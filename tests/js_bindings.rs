@@ -336,10 +336,74 @@ fn lone_surrogates_draw_as_the_replacement_character() {
 #[test]
 fn math_sin_is_v8s() {
     // 0.9% of the photon dweet's sin arguments differ in the last bit between libm and V8;
-    // the engine's Math.sin and S are V8's (src/jsmath.rs).
+    // the engine's Math.sin and S are V8's (src/jsmath/).
     let (d, x) = js("x.fillRect(0,0,S===Math.sin?S(1e6)*1e3:0,1)");
     assert_eq!(d.last_error(), None);
     let mut want = Context::new();
     want.fill_rect(0.0, 0.0, dweet::jsmath::sin(1e6) * 1e3, 1.0);
     assert_eq!(x.pixmap().unwrap().data(), want.pixmap().unwrap().data());
+}
+
+/// The numbers `code` throws as one space-separated string (JS prints doubles exactly).
+fn thrown_numbers(code: &str) -> Vec<f64> {
+    let (d, _) = js(code);
+    let msg = d.last_error().expect("the code throws its results").message.clone();
+    msg.split(' ')
+        .map(|s| s.parse().unwrap_or_else(|_| panic!("{s:?} in {msg:?}")))
+        .collect()
+}
+
+/// `expr` evaluated by the JS engine for `i = 0..n`.
+fn js_numbers(expr: &str, n: usize) -> Vec<f64> {
+    let v = thrown_numbers(&format!(
+        "var r=[];for(var i=0;i<{n};i++)r.push({expr});throw r.join(' ')"
+    ));
+    assert_eq!(v.len(), n);
+    v
+}
+
+#[test]
+fn math_cos_tan_pow_and_c_t_are_v8s() {
+    type F = fn(f64) -> f64;
+    let arg = |i: usize| i as f64 * 1.37 + 1e4;
+    let unary: [(&str, F, F); 5] = [
+        ("Math.cos(i*1.37+1e4)", dweet::jsmath::cos, f64::cos),
+        ("C(i*1.37+1e4)", dweet::jsmath::cos, f64::cos),
+        ("Math.tan(i*1.37+1e4)", dweet::jsmath::tan, f64::tan),
+        ("T(i*1.37+1e4)", dweet::jsmath::tan, f64::tan),
+        ("S(i*1.37+1e4)", dweet::jsmath::sin, f64::sin),
+    ];
+    for (expr, v8, c) in unary {
+        let got = js_numbers(expr, 400);
+        let want: Vec<f64> = (0..400).map(|i| v8(arg(i))).collect();
+        assert_eq!(got, want, "{expr}");
+        // The C library differs on some of these, so the check means something.
+        assert!((0..400).any(|i| c(arg(i)) != want[i]), "{expr}");
+    }
+    let base = |i: usize| i as f64 * 0.731 + 0.5;
+    let expo = |i: usize| (i % 13) as f64 * 0.37 - 2.0;
+    let got = js_numbers("Math.pow(i*0.731+0.5,(i%13)*0.37-2)", 400);
+    let want: Vec<f64> = (0..400)
+        .map(|i| dweet::jsmath::pow(base(i), expo(i)))
+        .collect();
+    assert_eq!(got, want);
+    assert!((0..400).any(|i| base(i).powf(expo(i)) != want[i]));
+    // ECMAScript's special cases, not C's; one argument is pow(x, undefined).
+    let got = thrown_numbers(
+        "throw [Math.pow(1,1/0),Math.pow(NaN,0),Math.pow(-8,1/3),Math.pow(2),Math.pow('3','2')].join(' ')",
+    );
+    assert!(got[0].is_nan() && got[1] == 1.0 && got[2].is_nan() && got[3].is_nan());
+    assert_eq!(got[4], 9.0);
+}
+
+#[test]
+fn math_functions_stay_ordinary_writable_properties() {
+    // Dweets reassign Math.cos and friends; C and T keep the functions the page started with.
+    let got = thrown_numbers(
+        "var d=Object.getOwnPropertyDescriptor(Math,'cos');\
+         var ok=d.writable&&d.configurable&&!d.enumerable&&Math.pow.length==2&&Math.cos.length==1;\
+         var c=C;Math.cos=function(){return 7};Math.tan=Math.pow=Math.cos;\
+         throw (ok?1:0)+' '+Math.cos(0)+' '+Math.tan(0)+' '+Math.pow(2,2)+' '+(C===c?C(0):-1)",
+    );
+    assert_eq!(got, [1.0, 7.0, 7.0, 7.0, 1.0]);
 }

@@ -10,7 +10,12 @@
 
   G.c = B.c;
   G.x = B.x;
-  Math.sin = function sin(v) { return N.sin(+v); }; // V8's bits (src/jsmath.rs)
+  // V8's bits (src/jsmath/): ordinary writable Math properties, as the builtins are, so
+  // dweets may reassign them. `**` still uses the C library's pow (QuickJS's OP_pow).
+  Math.sin = function sin(v) { return N.sin(+v); };
+  Math.cos = function cos(v) { return N.cos(+v); };
+  Math.tan = function tan(v) { return N.tan(+v); };
+  Math.pow = function pow(a, b) { return N.pow(+a, +b); };
   G.S = Math.sin;
   G.C = Math.cos;
   G.T = Math.tan;

@@ -156,12 +156,12 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             m.font_bounding_box_descent,
         ]
     });
-    // V8's Math.sin (src/jsmath.rs), so `S` and `Math.sin` give Chrome's bits, not the C
-    // library's.
-    n.set(
-        "sin",
-        Function::new(ctx.clone(), |v: f64| crate::jsmath::sin(v))?,
-    )?;
+    // V8's Math.sin, cos, tan and pow (src/jsmath/), so `S`, `C`, `T` and `Math.*` give
+    // Chrome's bits, not the C library's. Arguments arrive as numbers (driver.js applies `+`).
+    n.set("sin", Function::new(ctx.clone(), crate::jsmath::sin)?)?;
+    n.set("cos", Function::new(ctx.clone(), crate::jsmath::cos)?)?;
+    n.set("tan", Function::new(ctx.clone(), crate::jsmath::tan)?)?;
+    n.set("pow", Function::new(ctx.clone(), crate::jsmath::pow)?)?;
     f!("width", |x| x.canvas_width() as f64);
     f!("height", |x| x.canvas_height() as f64);
     f!("setWidth", |x, v: f64| x.set_canvas_width(v));
