@@ -347,7 +347,11 @@ fn math_sin_is_v8s() {
 /// The numbers `code` throws as one space-separated string (JS prints doubles exactly).
 fn thrown_numbers(code: &str) -> Vec<f64> {
     let (d, _) = js(code);
-    let msg = d.last_error().expect("the code throws its results").message.clone();
+    let msg = d
+        .last_error()
+        .expect("the code throws its results")
+        .message
+        .clone();
     msg.split(' ')
         .map(|s| s.parse().unwrap_or_else(|_| panic!("{s:?} in {msg:?}")))
         .collect()
