@@ -17,7 +17,9 @@
 //! position; chaotic `C`/`T` feedback loops) amplify one last-bit difference into a different
 //! picture, so the faithful models and the JS engine need V8's exact functions.
 //! (`tests/photon_js.rs` also checks `sin` against Node on every argument the photon dweet
-//! uses.) `src/js/driver.js` binds these as `Math.sin`, `Math.cos`, `Math.tan`, `Math.pow`.
+//! uses.) `src/js/driver.js` binds these as `Math.sin`, `Math.cos`, `Math.tan`, `Math.pow`;
+//! the engine's `**` operator is still QuickJS's, which calls the C library's `pow` directly
+//! (`OP_pow` in quickjs.c, with no hook rquickjs exposes).
 
 mod large;
 mod pow;
