@@ -65,6 +65,7 @@ pub(super) fn rem_pio2_large(x: f64) -> (i32, f64, f64) {
 
 /// fdlibm's `__kernel_rem_pio2(x, y, e0, nx, 2, two_over_pi)`: the last three bits of `n` and
 /// `y0 + y1 = x·2^e0 - n·π/2`, where `x` holds `nx` 24-bit chunks (the first scaled by `2^e0`).
+#[allow(clippy::needless_range_loop)] // indexed as fdlibm is, to compare line by line
 fn kernel_rem_pio2(x: &[f64], e0: i32) -> (i32, f64, f64) {
     const JK: usize = 4; // init_jk[prec = 2]
     const JP: usize = JK;

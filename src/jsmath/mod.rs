@@ -21,6 +21,11 @@
 //! the engine's `**` operator is still QuickJS's, which calls the C library's `pow` directly
 //! (`OP_pow` in quickjs.c, with no hook rquickjs exposes).
 
+// The constants are written as fdlibm prints them (decimal with the intended hex in mind), so
+// they can be checked against ieee754.cc line by line; some are close to `std::f64::consts`
+// values and must stay fdlibm's own.
+#![allow(clippy::excessive_precision, clippy::approx_constant)]
+
 mod large;
 mod pow;
 mod trig;

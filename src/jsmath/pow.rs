@@ -81,7 +81,7 @@ pub fn pow(x: f64, y: f64) -> f64 {
         if iy == 0x7FF0_0000 {
             // y is ±inf
             return if ((ix - 0x3FF0_0000) as u32 | lx) == 0 {
-                y - y // (±1) ** ±inf is NaN
+                f64::NAN // (±1) ** ±inf is NaN (fdlibm's y - y)
             } else if ix >= 0x3FF0_0000 {
                 if hy >= 0 {
                     y
