@@ -151,9 +151,9 @@ fn missing_apis_are_named_and_thrown() {
     step(&mut d, &mut x, 0);
     assert_eq!(d.last_error(), None);
     assert!(d.missing_apis().is_empty());
-    let mut d = JsDweet::new("x.shadowBlur=9", JsOptions::default()).unwrap();
+    let mut d = JsDweet::new("x.wordSpacing='9px'", JsOptions::default()).unwrap();
     step(&mut d, &mut x, 0);
-    assert_eq!(d.missing_apis(), vec!["x.shadowBlur"]);
+    assert_eq!(d.missing_apis(), vec!["x.wordSpacing"]);
 }
 
 #[test]

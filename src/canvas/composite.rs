@@ -176,6 +176,20 @@ impl Context {
         &mut self,
         path: &Path,
         shape: Shape<'_>,
+        paint: tiny_skia::Paint<'_>,
+        transform: Transform,
+    ) {
+        if self.effects_active() {
+            return self.composite_effects(path, shape, paint, transform); // effects.rs
+        }
+        self.composite_plain(path, shape, paint, transform);
+    }
+
+    /// [`composite_paint`](Self::composite_paint) without shadow or filter.
+    pub(crate) fn composite_plain(
+        &mut self,
+        path: &Path,
+        shape: Shape<'_>,
         mut paint: tiny_skia::Paint<'_>,
         transform: Transform,
     ) {
@@ -241,6 +255,20 @@ fn device_bounds(
     w: u32,
     h: u32,
 ) -> Option<(u32, u32, u32, u32)> {
+    let [l, t, r, btm] = shape_extent(path, shape, ts);
+    if !(l.is_finite() && t.is_finite() && r.is_finite() && btm.is_finite()) {
+        return Some((0, 0, w, h));
+    }
+    let x0 = l.floor().clamp(0.0, w as f32) as u32;
+    let y0 = t.floor().clamp(0.0, h as f32) as u32;
+    let x1 = r.ceil().clamp(0.0, w as f32) as u32;
+    let y1 = btm.ceil().clamp(0.0, h as f32) as u32;
+    (x0 < x1 && y0 < y1).then_some((x0, y0, x1, y1))
+}
+
+/// The device box `[left, top, right, bottom]`, unclipped, that holds every pixel the shape
+/// can touch (anti-aliasing and stroke reach included); may be infinite or NaN.
+pub(super) fn shape_extent(path: &Path, shape: &Shape<'_>, ts: Transform) -> [f32; 4] {
     let b = path.bounds();
     let mut pts = [
         tiny_skia::Point::from_xy(b.left(), b.top()),
@@ -260,18 +288,11 @@ fn device_bounds(
     let t = pts.iter().map(|p| p.y).fold(f32::INFINITY, f32::min) - pad;
     let r = pts.iter().map(|p| p.x).fold(f32::NEG_INFINITY, f32::max) + pad;
     let btm = pts.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max) + pad;
-    if !(l.is_finite() && t.is_finite() && r.is_finite() && btm.is_finite()) {
-        return Some((0, 0, w, h));
-    }
-    let x0 = l.floor().clamp(0.0, w as f32) as u32;
-    let y0 = t.floor().clamp(0.0, h as f32) as u32;
-    let x1 = r.ceil().clamp(0.0, w as f32) as u32;
-    let y1 = btm.ceil().clamp(0.0, h as f32) as u32;
-    (x0 < x1 && y0 < y1).then_some((x0, y0, x1, y1))
+    [l, t, r, btm]
 }
 
 /// Makes every pixel outside the box transparent.
-fn clear_outside(p: &mut Pixmap, (x0, y0, x1, y1): (u32, u32, u32, u32)) {
+pub(super) fn clear_outside(p: &mut Pixmap, (x0, y0, x1, y1): (u32, u32, u32, u32)) {
     let stride = p.width() as usize;
     let h = p.height() as usize;
     let (x0, y0, x1, y1) = (x0 as usize, y0 as usize, x1 as usize, y1 as usize);
@@ -285,7 +306,13 @@ fn clear_outside(p: &mut Pixmap, (x0, y0, x1, y1): (u32, u32, u32, u32)) {
     }
 }
 
-fn draw(p: &mut Pixmap, path: &Path, shape: &Shape<'_>, paint: &tiny_skia::Paint, ts: Transform) {
+pub(super) fn draw(
+    p: &mut Pixmap,
+    path: &Path,
+    shape: &Shape<'_>,
+    paint: &tiny_skia::Paint,
+    ts: Transform,
+) {
     match shape {
         Shape::Fill(rule) => p.fill_path(path, paint, *rule, ts, None),
         Shape::Stroke(stroke) => p.stroke_path(path, paint, stroke, ts, None),

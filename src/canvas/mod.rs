@@ -12,6 +12,8 @@
 //! - [`arc`]: `arc` and `ellipse`, added to the current path;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
 //! - [`draw_image`]: `drawImage` of the canvas onto itself;
+//! - [`shadow`], [`filter`], [`effects`], [`blur`]: `shadow*` and `filter`, drawing a shape
+//!   through a layer that is blurred, filtered and composited;
 //! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
 //!   overflowing coordinates);
 //! - [`image`]: `getImageData`/`putImageData`;
@@ -24,15 +26,19 @@
 
 pub mod arc;
 mod blend;
+pub mod blur;
 pub mod composite;
 pub mod draw_image;
+pub mod effects;
 pub mod faces;
+pub mod filter;
 pub mod font;
 pub mod glyphs;
 mod guard;
 pub mod image;
 pub mod path;
 pub mod rect;
+pub mod shadow;
 pub mod state;
 pub mod style;
 pub mod text;
@@ -40,8 +46,10 @@ pub mod text;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
 pub use composite::CompositeOp;
+pub use filter::CanvasFilter;
 pub use image::ImageData;
 pub use path::FillRule;
+pub use shadow::Shadow;
 pub use state::{DrawState, LineCap, LineJoin, Paint};
 pub use style::{CanvasStyle, Filter};
 pub use text::{TextAlign, TextBaseline, TextMetrics};

@@ -52,7 +52,8 @@ impl Context {
         let op = st.composite;
         let op_ok = matches!(op, CompositeOp::SourceOver | CompositeOp::Copy)
             && color.a == 255
-            && st.global_alpha == 1.0;
+            && st.global_alpha == 1.0
+            && !self.effects_active(); // a shadow or filter goes through effects.rs
         if !op_ok || !st.transform.is_integer_translate() {
             return false;
         }

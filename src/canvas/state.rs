@@ -197,6 +197,10 @@ pub struct DrawState {
     pub text_align: TextAlign,
     /// `textBaseline`. Default: alphabetic.
     pub text_baseline: TextBaseline,
+    /// `shadowColor`, `shadowBlur`, `shadowOffsetX/Y` (shadow.rs). Default: no shadow.
+    pub shadow: super::Shadow,
+    /// `filter` (filter.rs). Default: `none`.
+    pub filter: super::CanvasFilter,
 }
 
 impl Default for DrawState {
@@ -215,6 +219,8 @@ impl Default for DrawState {
             font: FontSpec::default(),
             text_align: TextAlign::Start,
             text_baseline: TextBaseline::Alphabetic,
+            shadow: super::Shadow::default(),
+            filter: super::CanvasFilter::default(),
         }
     }
 }

@@ -123,7 +123,7 @@ impl Filter {
 
     /// Parses one filter function, `name(arg)`; the argument may be a number or percentage
     /// (or an angle for `hue-rotate`), and may be omitted for the default.
-    fn parse(name: &str, arg: &str) -> Option<Filter> {
+    pub(crate) fn parse(name: &str, arg: &str) -> Option<Filter> {
         let arg = arg.trim();
         let amount = |default: f64| -> Option<f64> {
             if arg.is_empty() {
@@ -176,6 +176,15 @@ fn matrix(m: [[f32; 3]; 3], v: [f32; 3]) -> [f32; 3] {
 /// Parses a `filter` value: a space-separated list of functions, or `none`. `None` if invalid
 /// (CSS then ignores the declaration).
 pub fn parse_filter_list(v: &str) -> Option<Vec<Filter>> {
+    filter_functions(v)?
+        .iter()
+        .map(|(name, arg)| Filter::parse(name, arg))
+        .collect()
+}
+
+/// Splits a `filter` value into its functions' lower-cased names and arguments: empty for
+/// `none` (or an empty value), `None` when it is not a list of `name(arg)`.
+pub(crate) fn filter_functions(v: &str) -> Option<Vec<(String, &str)>> {
     let v = v.trim();
     if v.eq_ignore_ascii_case("none") || v.is_empty() {
         return Some(Vec::new());
@@ -192,7 +201,7 @@ pub fn parse_filter_list(v: &str) -> Option<Vec<Filter>> {
             Some(close) => (&after[..close], &after[close + 1..]),
             None => (after, ""),
         };
-        out.push(Filter::parse(&name, arg)?);
+        out.push((name, arg));
         rest = tail;
     }
     Some(out)

@@ -217,11 +217,21 @@
     return m;
   });
 
+  // --- shadows and filter (src/canvas/shadow.rs, filter.rs) -------------------------------------
+  accessor(P, "shadowColor", function () { return N.getStr("shadowColor"); },
+    function (v) { N.setShadowColor(H.styleString(v, "shadowColor")); });
+  accessor(P, "shadowBlur", function () { return N.getNum("shadowBlur"); },
+    function (v) { N.setShadowBlur(+v); });
+  accessor(P, "shadowOffsetX", function () { return N.getNum("shadowOffsetX"); },
+    function (v) { N.setShadowOffsetX(+v); });
+  accessor(P, "shadowOffsetY", function () { return N.getNum("shadowOffsetY"); },
+    function (v) { N.setShadowOffsetY(+v); });
+  accessor(P, "filter", function () { return N.getStr("filter"); },
+    function (v) { N.setFilter(String(v)); });
+
   // Properties the Rust context does not have yet: reading gives the browser's default;
   // setting another value records the missing API and throws (see H.missing).
   var unbound = {
-    shadowBlur: 0, shadowColor: "rgba(0, 0, 0, 0)", shadowOffsetX: 0, shadowOffsetY: 0,
-    filter: "none",
     direction: "inherit", lineDashOffset: 0, imageSmoothingQuality: "low", letterSpacing: "0px",
     wordSpacing: "0px", fontKerning: "auto", fontStretch: "normal", fontVariantCaps: "normal",
     textRendering: "auto",

@@ -102,6 +102,13 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
     f!("setMiterLimit", |x, v: f64| x.set_miter_limit(v));
     f!("setSmoothing", |x, v: bool| x
         .set_image_smoothing_enabled(v));
+    // Shadows and filter (src/canvas/shadow.rs, filter.rs).
+    f!("setShadowColor", |x, v: String| x
+        .set_shadow_color(v.as_str()));
+    f!("setShadowBlur", |x, v: f64| x.set_shadow_blur(v));
+    f!("setShadowOffsetX", |x, v: f64| x.set_shadow_offset_x(v));
+    f!("setShadowOffsetY", |x, v: f64| x.set_shadow_offset_y(v));
+    f!("setFilter", |x, v: String| x.set_filter(&v));
     f!("getNum", |x, name: String| {
         let s = x.state();
         match name.as_str() {
@@ -109,6 +116,9 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             "lineWidth" => s.line_width,
             "miterLimit" => s.miter_limit,
             "imageSmoothingEnabled" => s.image_smoothing as u8 as f64,
+            "shadowBlur" => s.shadow.blur,
+            "shadowOffsetX" => s.shadow.offset_x,
+            "shadowOffsetY" => s.shadow.offset_y,
             _ => f64::NAN,
         }
     });
@@ -118,6 +128,8 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             "fillStyle" => css_of(s.fill.color()),
             "strokeStyle" => css_of(s.stroke.color()),
             "globalCompositeOperation" => s.composite.name().to_string(),
+            "shadowColor" => css_of(s.shadow.color),
+            "filter" => s.filter.as_str().to_string(),
             "font" => x.font(),
             "textAlign" => x.text_align().to_string(),
             "textBaseline" => x.text_baseline().to_string(),

@@ -1,0 +1,245 @@
+//! Shadows: `shadowColor`, `shadowBlur`, `shadowOffsetX`, `shadowOffsetY`, and compositing the
+//! blurred shadow of a shape before the shape itself.
+//!
+//! As the HTML spec says, a shadow is drawn when `shadowColor`'s alpha is not zero and the blur
+//! or an offset is not zero. The shape's alpha (its paint's colour alpha times `globalAlpha`,
+//! as drawn) is offset, blurred with a Gaussian of sigma `shadowBlur / 2` ([`super::blur`]),
+//! tinted with `shadowColor`, and composited with the current composite operation; then the
+//! shape is composited on its own. The offset and blur are in device pixels: the current
+//! transform does not touch them.
+//!
+//! Compositing the two as two passes is the spec's model and `@napi-rs/canvas`'s (measured:
+//! with `lighter`, a red rect over its own blue shadow gives magenta). Chrome merges shadow and
+//! shape into one image before compositing for the modes that do not clear outside the shape,
+//! so with `lighter` and friends it differs where a shape overlaps its own shadow (a named
+//! difference; `source-over`, the corpus's mode, gives the same pixels either way).
+//!
+//! The blur touches only the shape's box plus the blur's reach, clipped to what can land on the
+//! canvas, so a small shadowed rect costs a small blur whatever the canvas size.
+
+use super::blur::Kernel;
+use super::state::IntoPaint;
+use super::{Context, Paint};
+use crate::color::Color;
+use tiny_skia::{Pixmap, PremultipliedColorU8};
+
+/// The shadow state, saved and restored with the rest of the drawing state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shadow {
+    /// `shadowColor`. Default: transparent black.
+    pub color: Color,
+    /// `shadowBlur`, finite and non-negative. Default: 0.
+    pub blur: f64,
+    /// `shadowOffsetX`, finite. Default: 0.
+    pub offset_x: f64,
+    /// `shadowOffsetY`, finite. Default: 0.
+    pub offset_y: f64,
+}
+
+impl Default for Shadow {
+    fn default() -> Self {
+        Shadow {
+            color: Color::TRANSPARENT,
+            blur: 0.0,
+            offset_x: 0.0,
+            offset_y: 0.0,
+        }
+    }
+}
+
+impl Shadow {
+    /// True when drawing casts a shadow: a visible colour and a blur or an offset.
+    pub fn is_visible(&self) -> bool {
+        self.color.a != 0 && (self.blur != 0.0 || self.offset_x != 0.0 || self.offset_y != 0.0)
+    }
+
+    /// The blur kernel (sigma = `shadowBlur / 2`), or `None` for a sharp shadow.
+    pub fn kernel(&self) -> Option<Kernel> {
+        Kernel::new(self.blur / 2.0)
+    }
+
+    /// How far, in pixels, the blur spreads the shadow past the shape.
+    pub fn reach(&self) -> i64 {
+        self.kernel().map_or(0, |k| k.reach() as i64)
+    }
+}
+
+impl Context {
+    /// The shadow state.
+    pub fn shadow(&self) -> &Shadow {
+        &self.state.shadow
+    }
+
+    /// `x.shadowColor = v`: a CSS colour (or an `R()` colour); an invalid one is ignored.
+    pub fn set_shadow_color(&mut self, v: impl IntoPaint) {
+        if let Some(Paint::Solid(c)) = v.into_paint() {
+            self.state.shadow.color = c;
+        }
+    }
+
+    /// `x.shadowBlur = b`. Negative, NaN and infinite values are ignored, as the spec says.
+    pub fn set_shadow_blur(&mut self, b: f64) {
+        if b >= 0.0 && b.is_finite() {
+            self.state.shadow.blur = b;
+        }
+    }
+
+    /// `x.shadowOffsetX = v`. NaN and infinite values are ignored.
+    pub fn set_shadow_offset_x(&mut self, v: f64) {
+        if v.is_finite() {
+            self.state.shadow.offset_x = v;
+        }
+    }
+
+    /// `x.shadowOffsetY = v`. NaN and infinite values are ignored.
+    pub fn set_shadow_offset_y(&mut self, v: f64) {
+        if v.is_finite() {
+            self.state.shadow.offset_y = v;
+        }
+    }
+
+    /// Blurs the alpha `mask` (device box `region`, already offset) and composites it, tinted
+    /// with the shadow colour, with the current composite operation.
+    pub(super) fn composite_shadow(&mut self, mut mask: Vec<u8>, region: super::effects::Box) {
+        let (w, h) = (region.width(), region.height());
+        let shadow = &self.state.shadow;
+        if let Some(k) = shadow.kernel() {
+            super::blur::blur(&mut mask, w, h, 1, &k);
+        }
+        let Some(canvas) = self.canvas_box() else {
+            return;
+        };
+        let Some(out) = region.intersect(&canvas) else {
+            if self.state.composite.clears_outside() {
+                self.clear_all();
+            }
+            return;
+        };
+        let Some(mut layer) = Pixmap::new(out.width() as u32, out.height() as u32) else {
+            return;
+        };
+        let c = shadow.color.premultiply();
+        let tint = |v: u8, m: u8| ((v as u32 * m as u32 + 127) / 255) as u8;
+        let lw = out.width();
+        for (j, row) in layer.pixels_mut().chunks_exact_mut(lw).enumerate() {
+            let my = (out.y0 - region.y0) as usize + j;
+            let from = my * w + (out.x0 - region.x0) as usize;
+            for (px, &m) in row.iter_mut().zip(&mask[from..from + lw]) {
+                if m != 0 {
+                    *px = PremultipliedColorU8::from_rgba(
+                        tint(c.red(), m),
+                        tint(c.green(), m),
+                        tint(c.blue(), m),
+                        tint(c.alpha(), m),
+                    )
+                    .unwrap_or(PremultipliedColorU8::TRANSPARENT);
+                }
+            }
+        }
+        self.composite_layer(&layer, out.x0 as u32, out.y0 as u32);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn alpha(x: &Context, i: u32, j: u32) -> u8 {
+        x.pixmap().unwrap().pixel(i, j).unwrap().alpha()
+    }
+
+    fn rgba(x: &Context, i: u32, j: u32) -> [u8; 4] {
+        let p = x.pixmap().unwrap().pixel(i, j).unwrap();
+        [p.red(), p.green(), p.blue(), p.alpha()]
+    }
+
+    #[test]
+    fn offset_is_in_device_space_under_a_rotation() {
+        let mut x = Context::with_size(200, 200);
+        x.set_shadow_color("#00f");
+        x.set_shadow_offset_x(60.0);
+        x.set_shadow_offset_y(-30.0);
+        x.set_fill_style("#f00");
+        // A 20x20 square centred on (50, 100), rotated 90 degrees about its centre: the same
+        // square in device space, so its shadow is the square moved by (60, -30).
+        x.translate(50.0, 100.0);
+        x.rotate(std::f64::consts::FRAC_PI_2);
+        x.fill_rect(-10.0, -10.0, 20.0, 20.0);
+        assert_eq!(rgba(&x, 50, 100), [255, 0, 0, 255]);
+        assert_eq!(rgba(&x, 110, 70), [0, 0, 255, 255]);
+        assert_eq!(rgba(&x, 101, 61), [0, 0, 255, 255]);
+        assert_eq!(rgba(&x, 118, 78), [0, 0, 255, 255]);
+        assert_eq!(alpha(&x, 121, 70), 0);
+        assert_eq!(alpha(&x, 110, 81), 0);
+        // Not where a transformed offset would put it.
+        assert_eq!(alpha(&x, 80, 160), 0);
+    }
+
+    #[test]
+    fn transparent_colour_or_no_offset_and_blur_casts_nothing() {
+        let mut a = Context::with_size(60, 60);
+        a.set_shadow_offset_x(20.0);
+        a.set_shadow_blur(6.0);
+        a.fill_rect(10.0, 10.0, 10.0, 10.0); // default shadowColor: transparent black
+        a.set_shadow_color("rgba(255,0,0,0)");
+        a.begin_path();
+        a.rect(10.0, 30.0, 10.0, 10.0);
+        a.fill();
+        let mut b = Context::with_size(60, 60);
+        b.fill_rect(10.0, 10.0, 10.0, 10.0);
+        b.begin_path();
+        b.rect(10.0, 30.0, 10.0, 10.0);
+        b.fill();
+        assert_eq!(a.pixmap().unwrap().data(), b.pixmap().unwrap().data());
+        let mut c = Context::with_size(60, 60);
+        c.set_shadow_color("#f00");
+        c.fill_rect(10.0, 10.0, 10.0, 10.0); // no blur, no offset
+        assert_eq!(alpha(&c, 25, 15), 0);
+        assert!(!c.shadow().is_visible());
+    }
+
+    #[test]
+    fn blurred_shadow_spreads_and_keeps_its_ink() {
+        let mut x = Context::with_size(200, 100);
+        x.set_shadow_color("#000");
+        x.set_shadow_blur(20.0); // sigma 10
+        x.set_shadow_offset_x(100.0);
+        x.fill_rect(20.0, 20.0, 60.0, 60.0);
+        let ink: u64 = (100..200)
+            .flat_map(|i| (0..100).map(move |j| (i, j)))
+            .map(|(i, j)| alpha(&x, i, j) as u64)
+            .sum();
+        let square = 60.0 * 60.0 * 255.0;
+        // Past 3 sigma from the square nothing is left, inside it the blur is partial.
+        assert!((ink as f64 - square).abs() / square < 0.01, "ink {ink}");
+        assert!(alpha(&x, 180, 50) > 0 && alpha(&x, 180, 50) < 128);
+        let centre = alpha(&x, 150, 50);
+        assert!(centre > 240, "centre {centre}");
+        // The edge sits at half the alpha, as a Gaussian's does.
+        let edge = alpha(&x, 120, 50) as i32;
+        assert!((edge - 128).abs() < 12, "edge {edge}");
+    }
+
+    #[test]
+    fn setters_ignore_invalid_values() {
+        let mut x = Context::with_size(10, 10);
+        x.set_shadow_blur(4.0);
+        x.set_shadow_blur(-1.0);
+        x.set_shadow_blur(f64::INFINITY);
+        x.set_shadow_offset_x(3.0);
+        x.set_shadow_offset_x(f64::NAN);
+        x.set_shadow_offset_y(f64::NEG_INFINITY);
+        x.set_shadow_color("#0af");
+        x.set_shadow_color("bogus");
+        x.save();
+        x.set_shadow_blur(9.0);
+        x.restore();
+        let s = x.shadow();
+        assert_eq!(
+            (s.blur, s.offset_x, s.offset_y, s.color),
+            (4.0, 3.0, 0.0, Color::rgba8(0, 0xaa, 0xff, 255))
+        );
+        x.set_canvas_width(10.0);
+        assert_eq!(x.shadow(), &Shadow::default());
+    }
+}
