@@ -96,8 +96,8 @@ pub fn blur(data: &mut [u8], w: usize, h: usize, ch: usize, k: &Kernel) {
     data.copy_from_slice(&transpose(&t, h, w, ch));
 }
 
-/// Blurs every row of the plane.
-fn blur_rows(data: &mut [u8], w: usize, h: usize, ch: usize, k: &Kernel) {
+/// Blurs every row of the plane, in x only.
+pub fn blur_rows(data: &mut [u8], w: usize, h: usize, ch: usize, k: &Kernel) {
     let reach = k.reach();
     let n = w + 2 * reach;
     let mut a = vec![0u64; n];

@@ -178,7 +178,12 @@ impl Context {
             .is_visible()
             .then(|| self.state.shadow.clone());
         if self.state.filter.is_none() {
-            if let Some(s) = shadow {
+            let solid = match &paint.shader {
+                tiny_skia::Shader::SolidColor(c) => Some(c.alpha()),
+                _ => None,
+            };
+            let fast = shadow.is_some() && self.rect_shadow_fast(path, &shape, solid, ts);
+            if let Some(s) = shadow.filter(|_| !fast) {
                 let (ox, oy) = (s.offset_x, s.offset_y);
                 let ext = shape_extent(path, &shape, ts.post_translate(ox as f32, oy as f32));
                 match Box::around(ext) {

@@ -39,6 +39,7 @@ pub mod image;
 pub mod path;
 pub mod rect;
 pub mod shadow;
+mod shadow_rect;
 pub mod state;
 pub mod style;
 pub mod text;

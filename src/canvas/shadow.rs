@@ -54,8 +54,18 @@ impl Shadow {
     }
 
     /// The blur kernel (sigma = `shadowBlur / 2`), or `None` for a sharp shadow.
+    ///
+    /// Skia (measured through `@napi-rs/canvas`, shadows of a 300 px edge at `shadowBlur` 4 to
+    /// 200) blurs a shadow with three boxes whose window is `shadowBlur` itself, rounded, while
+    /// sigma is under 50 (`shadowBlur` < 100): within one level of its pixels at 10..99, where
+    /// the SVG window for sigma (`filter: blur()`'s, which Skia matches exactly) is 5 off. From
+    /// sigma 50 on it uses the SVG window for sigma (within one level). This does the same.
     pub fn kernel(&self) -> Option<Kernel> {
-        Kernel::new(self.blur / 2.0)
+        let sigma = self.blur / 2.0;
+        if (2.0..50.0).contains(&sigma) {
+            return Some(Kernel::boxes((self.blur + 0.5).floor() as usize));
+        }
+        Kernel::new(sigma)
     }
 
     /// How far, in pixels, the blur spreads the shadow past the shape.
@@ -218,6 +228,34 @@ mod tests {
         // The edge sits at half the alpha, as a Gaussian's does.
         let edge = alpha(&x, 120, 50) as i32;
         assert!((edge - 128).abs() < 12, "edge {edge}");
+    }
+
+    #[test]
+    fn shadow_edge_matches_skia() {
+        // Alpha across the left edge of the shadow of fillRect(100, 0, 200, 400), offset 500,
+        // row 200 of a 1000x400 canvas, x = 595..=605, as @napi-rs/canvas (Skia) draws it.
+        let skia: [(f64, [u8; 11]); 2] = [
+            (
+                40.0,
+                [107, 111, 116, 121, 126, 130, 135, 140, 145, 149, 154],
+            ),
+            (10.0, [50, 65, 82, 100, 118, 138, 156, 174, 191, 206, 219]),
+        ];
+        for (blur, want) in skia {
+            let mut x = Context::with_size(1000, 400);
+            x.set_shadow_color("#000");
+            x.set_shadow_blur(blur);
+            x.set_shadow_offset_x(500.0);
+            x.fill_rect(100.0, 0.0, 200.0, 400.0);
+            for (i, w) in want.iter().enumerate() {
+                let got = alpha(&x, 595 + i as u32, 200);
+                assert!(
+                    (got as i32 - *w as i32).abs() <= 2,
+                    "blur {blur} x {}: {got} vs {w}",
+                    595 + i
+                );
+            }
+        }
     }
 
     #[test]
