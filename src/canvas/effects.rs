@@ -1,6 +1,6 @@
 //! Drawing a shape with a shadow or a filter: the layers, where they lie, and compositing them.
 //!
-//! [`Context::composite_paint`] sends a shape here when the shadow is visible or the filter is
+//! [`Context::composite_unclipped`] sends a shape here when the shadow is visible or the filter is
 //! not `none`. Without a filter, the shadow's alpha is the shape drawn again, moved by the
 //! offset (sub-pixel offsets are exact, the shape being rasterised there), onto a layer that
 //! covers the part of the shadow that can reach the canvas plus the blur's reach; then the
@@ -9,12 +9,19 @@
 //! on the layer, the shadow is cast from the filtered layer (its offset rounded to whole pixels
 //! there: a named approximation) and the filtered layer is composited as the shape.
 //!
+//! The clipping region limits the shadow as it limits the shape (Chrome clips the shadow too:
+//! a shadow cast outside the clip is not drawn). For the modes blended directly, `clip.rs` hands
+//! the clip's mask down and every composite here (shadow layer, rect fast path, shape, filtered
+//! layer) passes it to tiny-skia; for the modes that clear outside the source and the
+//! non-separable blends, `clip.rs` draws shadow and shape unclipped and blends the result back
+//! towards the canvas as it was by the mask's coverage.
+//!
 //! Each layer is clipped so that every pixel that lands on the canvas gets exactly the value an
 //! unbounded layer would give it: a shape far larger than the canvas costs a canvas-sized blur.
 
 use super::composite::{clear_outside, draw, shape_extent, Shape};
 use super::{blend, guard, Context};
-use tiny_skia::{Path, Pixmap, PixmapPaint, Transform};
+use tiny_skia::{Mask, Path, Pixmap, PixmapPaint, Transform};
 
 /// A box of device pixels, `x0..x1` by `y0..y1`, in i64 so that far-away shapes do not overflow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -130,13 +137,25 @@ impl Context {
 
     /// Composites a premultiplied layer whose top left is at canvas pixel `(x0, y0)` (inside
     /// the canvas) with the current composite operation, clearing outside it for the modes that
-    /// clear outside the source.
-    pub(super) fn composite_layer(&mut self, layer: &Pixmap, x0: u32, y0: u32) {
+    /// clear outside the source. `clip` (the clipping region's mask, canvas-sized) limits the
+    /// coverage; `clip.rs` passes it only for the modes blended directly, and handles the others
+    /// by blending the result back by the mask.
+    pub(super) fn composite_layer(
+        &mut self,
+        layer: &Pixmap,
+        x0: u32,
+        y0: u32,
+        clip: Option<&Mask>,
+    ) {
         let op = self.state.composite;
         let Some(pixmap) = self.pixmap.as_mut() else {
             return;
         };
         if blend::is_non_separable(op) {
+            debug_assert!(
+                clip.is_none(),
+                "clip.rs blends these back by the mask itself"
+            );
             blend::blend_layer(pixmap, layer, x0, y0, op);
             return;
         }
@@ -150,7 +169,7 @@ impl Context {
             layer.as_ref(),
             &pp,
             Transform::identity(),
-            None,
+            clip,
         );
         if op.clears_outside() {
             let (x1, y1) = (x0 + layer.width(), y0 + layer.height());
@@ -158,13 +177,15 @@ impl Context {
         }
     }
 
-    /// Paints a shape with its shadow and through the filter (see the module comment).
+    /// Paints a shape with its shadow and through the filter (see the module comment); `clip`
+    /// limits both the shadow and the shape, as Chrome clips the shadow too.
     pub(crate) fn composite_effects(
         &mut self,
         path: &Path,
         shape: Shape<'_>,
         paint: tiny_skia::Paint<'_>,
         ts: Transform,
+        clip: Option<&Mask>,
     ) {
         let Some(canvas) = self.canvas_box() else {
             return;
@@ -182,7 +203,7 @@ impl Context {
                 tiny_skia::Shader::SolidColor(c) => Some(c.alpha()),
                 _ => None,
             };
-            let fast = shadow.is_some() && self.rect_shadow_fast(path, &shape, solid, ts);
+            let fast = shadow.is_some() && self.rect_shadow_fast(path, &shape, solid, ts, clip);
             if let Some(s) = shadow.filter(|_| !fast) {
                 let (ox, oy) = (s.offset_x, s.offset_y);
                 let ext = shape_extent(path, &shape, ts.post_translate(ox as f32, oy as f32));
@@ -198,7 +219,7 @@ impl Context {
                                     (oy - buf.y0 as f64) as f32,
                                 );
                                 let mask = self.mask_of(path, &shape, &paint, at, &buf);
-                                self.composite_shadow(mask, buf);
+                                self.composite_shadow(mask, buf, clip);
                             }
                             None if self.state.composite.clears_outside() => self.clear_all(),
                             None => {}
@@ -208,7 +229,7 @@ impl Context {
                     None => {}
                 }
             }
-            self.composite_plain(path, shape, paint, ts);
+            self.composite_plain(path, shape, paint, ts, clip);
             return;
         }
         // With a filter: what of the filtered shape is needed, then the layer that gives it.
@@ -245,7 +266,7 @@ impl Context {
                         mask[dst] = px[src].alpha();
                     }
                 }
-                self.composite_shadow(mask, sbuf);
+                self.composite_shadow(mask, sbuf, clip);
             } else if self.state.composite.clears_outside() {
                 self.clear_all();
             }
@@ -263,7 +284,7 @@ impl Context {
             vis.height() as u32,
         );
         if let Some(part) = crop.and_then(|r| layer.clone_rect(r)) {
-            self.composite_layer(&part, vis.x0 as u32, vis.y0 as u32);
+            self.composite_layer(&part, vis.x0 as u32, vis.y0 as u32, clip);
         }
     }
 
@@ -310,8 +331,79 @@ impl Context {
         paint.blend_mode = tiny_skia::BlendMode::SourceOver;
         if let Some(safe) = guard::make_safe(path, shape, at, &mut paint, w, h) {
             let s = safe.shape(shape);
-            draw(&mut layer, safe.path(), &s, &paint, safe.transform());
+            draw(&mut layer, safe.path(), &s, &paint, safe.transform(), None);
         }
         Some(layer)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rgba(x: &Context, i: u32, j: u32) -> [u8; 4] {
+        let p = x.pixmap().unwrap().pixel(i, j).unwrap();
+        [p.red(), p.green(), p.blue(), p.alpha()]
+    }
+
+    /// A blue 100x40 canvas clipped to its left half, a red shadow offset by `ox`, a green
+    /// shape drawn by `draw` at x = 10..30.
+    fn clipped(ox: f64, blur: f64, filter: &str, op: &str, draw: fn(&mut Context)) -> Context {
+        let mut x = Context::with_size(100, 40);
+        x.set_fill_style("#00f");
+        x.fill_rect(0.0, 0.0, 100.0, 40.0);
+        x.rect(0.0, 0.0, 50.0, 40.0);
+        x.clip();
+        x.begin_path();
+        x.set_shadow_color("#f00");
+        x.set_shadow_offset_x(ox);
+        x.set_shadow_blur(blur);
+        x.set_filter(filter);
+        x.set_global_composite_operation(op);
+        x.set_fill_style("#0f0");
+        draw(&mut x);
+        x
+    }
+
+    #[test]
+    fn the_clip_limits_the_shadow_too() {
+        let rect: fn(&mut Context) = |x| x.fill_rect(10.0, 10.0, 20.0, 20.0);
+        let disc: fn(&mut Context) = |x| {
+            x.arc(20.0, 20.0, 10.0, 0.0, 7.0, false);
+            x.fill();
+        };
+        // Plain shadow, the rect fast path (blur), the general path, a filter, a mode that
+        // clears outside the source (drawn unclipped, blended back by the mask).
+        for (blur, filter, op, draw) in [
+            (0.0, "none", "source-over", rect),
+            (2.0, "none", "source-over", rect),
+            (0.0, "none", "source-over", disc),
+            (2.0, "none", "source-over", disc),
+            (0.0, "blur(1px)", "source-over", rect),
+            (0.0, "none", "source-atop", disc),
+            (0.0, "none", "copy", rect),
+        ] {
+            let case = format!("blur {blur} filter {filter} op {op}");
+            // A shadow cast wholly outside the clip leaves the outside as it was.
+            let x = clipped(50.0, blur, filter, op, draw);
+            for i in [55, 60, 70, 79, 90] {
+                assert_eq!(rgba(&x, i, 20), [0, 0, 255, 255], "{case}: x {i}");
+            }
+            if op != "copy" {
+                assert_eq!(rgba(&x, 20, 20)[1], 255, "{case}: the shape is drawn");
+            }
+            // One straddling the clip's edge is drawn inside it only.
+            let x = clipped(25.0, blur, filter, op, draw);
+            if op == "source-over" {
+                let p = rgba(&x, 45, 20);
+                assert!(
+                    p[0] > 200 && p[2] < 60,
+                    "{case}: shadow inside the clip {p:?}"
+                );
+            }
+            for i in [51, 53, 55] {
+                assert_eq!(rgba(&x, i, 20), [0, 0, 255, 255], "{case}: x {i}");
+            }
+        }
     }
 }

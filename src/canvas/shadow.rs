@@ -109,8 +109,14 @@ impl Context {
     }
 
     /// Blurs the alpha `mask` (device box `region`, already offset) and composites it, tinted
-    /// with the shadow colour, with the current composite operation.
-    pub(super) fn composite_shadow(&mut self, mut mask: Vec<u8>, region: super::effects::Box) {
+    /// with the shadow colour, with the current composite operation, inside `clip` (see
+    /// [`composite_layer`](Self::composite_layer)).
+    pub(super) fn composite_shadow(
+        &mut self,
+        mut mask: Vec<u8>,
+        region: super::effects::Box,
+        clip: Option<&tiny_skia::Mask>,
+    ) {
         let (w, h) = (region.width(), region.height());
         let shadow = &self.state.shadow;
         if let Some(k) = shadow.kernel() {
@@ -146,7 +152,7 @@ impl Context {
                 }
             }
         }
-        self.composite_layer(&layer, out.x0 as u32, out.y0 as u32);
+        self.composite_layer(&layer, out.x0 as u32, out.y0 as u32, clip);
     }
 }
 

@@ -17,19 +17,20 @@ use super::composite::Shape;
 use super::effects::Box;
 use super::Context;
 use tiny_skia::{
-    FilterQuality, Path, PathSegment, Pixmap, PixmapPaint, PremultipliedColorU8, Transform,
+    FilterQuality, Mask, Path, PathSegment, Pixmap, PixmapPaint, PremultipliedColorU8, Transform,
 };
 
 impl Context {
     /// Composites the shadow of `path` when it is an axis-aligned rectangle under `ts` filled
-    /// with a solid colour of alpha `alpha` (globalAlpha included); false when the fast path
-    /// does not apply (nothing drawn then).
+    /// with a solid colour of alpha `alpha` (globalAlpha included), inside `clip`; false when
+    /// the fast path does not apply (nothing drawn then).
     pub(super) fn rect_shadow_fast(
         &mut self,
         path: &Path,
         shape: &Shape<'_>,
         alpha: Option<f32>,
         ts: Transform,
+        clip: Option<&Mask>,
     ) -> bool {
         let op = self.state.composite;
         let (Some(alpha), Shape::Fill(_)) = (alpha, shape) else {
@@ -111,7 +112,7 @@ impl Context {
                     out.x0 as f32,
                     (out.y0 + y as i64) as f32,
                 );
-                pixmap.draw_pixmap(0, 0, row.as_ref(), &pp, at, None);
+                pixmap.draw_pixmap(0, 0, row.as_ref(), &pp, at, clip);
             }
             y += run;
         }
