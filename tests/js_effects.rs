@@ -1,10 +1,13 @@
 //! The bindings of `shadowColor`, `shadowBlur`, `shadowOffsetX/Y` and `filter`: getters and
 //! setters as Chrome's (invalid values ignored, strings kept as set), save/restore, and the
-//! same pixels as the Rust port's calls.
+//! same pixels as the Rust port's calls, and the pixels of real Skia (Node + `@napi-rs/canvas`)
+//! for the cases in tests/skia/cases/effects-*.js.
 #![cfg(feature = "js")]
 
 use dweet::js::{JsDweet, JsOptions};
 use dweet::{Context, Dweet};
+use std::path::Path;
+use std::process::Command;
 
 /// One frame of `code` on a fresh canvas; panics if it throws.
 fn js(code: &str) -> Context {
@@ -104,4 +107,179 @@ fn filtered_drawing_matches_the_port() {
     );
     let q = got.pixmap().unwrap().pixel(125, 35).unwrap();
     assert_eq!((q.red(), q.alpha()), (255, 255));
+}
+
+/// Why the Node comparison cannot run here (tests/corpus_node.rs's probe), or None.
+fn node_missing(root: &Path) -> Option<String> {
+    let probe = Command::new("node")
+        .args([
+            "-e",
+            "process.exit(require('vm').constants?.DONT_CONTEXTIFY ? 0 : 3)",
+        ])
+        .output();
+    match probe {
+        Err(e) => return Some(format!("node is not installed ({e})")),
+        Ok(o) if o.status.code() == Some(3) => {
+            return Some("node lacks vm.constants.DONT_CONTEXTIFY (20.18+ or 22.8+ needed)".into())
+        }
+        Ok(o) if !o.status.success() => return Some(format!("node -e failed: {}", o.status)),
+        Ok(_) => {}
+    }
+    let modules = root.join("tests/skia/node_modules");
+    for pkg in ["@napi-rs/canvas", "pngjs"] {
+        if !modules.join(pkg).is_dir() {
+            return Some(format!(
+                "{pkg} is not installed in {} (run tests/skia/run.sh)",
+                modules.display()
+            ));
+        }
+    }
+    None
+}
+
+/// Runs `node SCRIPT ARGS` in `root`; panics with its output when it fails.
+fn node(root: &Path, script: &str, args: &[&str]) {
+    let out = Command::new("node")
+        .arg(root.join(script))
+        .args(args)
+        .current_dir(root)
+        .output()
+        .expect("running node");
+    assert!(
+        out.status.success(),
+        "{script} {args:?} failed ({}):\n{}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Writes the cases as a corpus file (`{dweets: [{id, code}]}`), each prefixed by `prefix`.
+fn write_corpus(path: &Path, cases: &[(String, String)], prefix: &str) {
+    let dweets: Vec<serde_json::Value> = cases
+        .iter()
+        .enumerate()
+        .map(|(i, (name, code))| {
+            serde_json::json!({"id": i + 1, "author": name, "awesome_count": 0,
+                               "code": format!("{prefix}{code}")})
+        })
+        .collect();
+    let j = serde_json::json!({"source": "tests/skia/cases/effects-*.js", "count": dweets.len(),
+                               "dweets": dweets});
+    std::fs::write(path, j.to_string()).unwrap();
+}
+
+/// compare.mjs's per-dweet lowest PSNR (inf as infinity), by case number.
+fn psnrs(json: &Path) -> Vec<(u64, f64)> {
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    let mut v: Vec<(u64, f64)> = j["dweets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| {
+            let p = &d["psnr"];
+            let db = p
+                .as_f64()
+                .unwrap_or(if p == "inf" { f64::INFINITY } else { 0.0 });
+            (d["id"].as_u64().unwrap(), db)
+        })
+        .collect();
+    v.sort_by_key(|d| d.0);
+    v
+}
+
+/// The cases of tests/skia/cases/effects-*.js against real Skia: each rendered in Node with
+/// `@napi-rs/canvas` and by our engine (`dweet capture --js`) through the corpus tools
+/// (tests/corpus/{node_run,ours_run,compare}.mjs), at the frames each case's header names.
+/// Each must reach 45 dB (measured 52-74 dB), and the same cases with the shadow and filter
+/// properties made inert must not (measured 15-32 dB), so the cases test the effects. Skipped
+/// with a printed reason without node and the npm packages, unless `DWEET_REQUIRE_NODE=1`.
+#[test]
+fn shadows_and_filters_match_skia() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let required = std::env::var("DWEET_REQUIRE_NODE").is_ok_and(|v| v == "1");
+    if let Some(why) = node_missing(root) {
+        assert!(!required, "DWEET_REQUIRE_NODE=1 but {why}");
+        eprintln!("skipping the Skia comparison of shadows and filters: {why}");
+        return;
+    }
+    let dir = root.join("tests/skia/cases");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with("effects-") && n.ends_with(".js"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    let mut frames = std::collections::BTreeSet::new();
+    let cases: Vec<(String, String)> = names
+        .iter()
+        .map(|n| {
+            let code = std::fs::read_to_string(dir.join(n)).unwrap();
+            let header = code
+                .lines()
+                .find_map(|l| l.strip_prefix("// frames:"))
+                .unwrap_or_else(|| panic!("{n} has no `// frames:` line"));
+            frames.extend(header.split(',').map(|f| f.trim().parse::<u32>().unwrap()));
+            (n.clone(), code)
+        })
+        .collect();
+    let list = frames
+        .iter()
+        .map(|f| f.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let run = (frames.last().unwrap() + 1).to_string();
+    let work = Path::new(env!("CARGO_TARGET_TMPDIR")).join("effects-skia");
+    let _ = std::fs::remove_dir_all(&work);
+    std::fs::create_dir_all(&work).unwrap();
+    let p = |s: &str| work.join(s).to_str().unwrap().to_string();
+    write_corpus(&work.join("fx.json"), &cases, "");
+    let inert = "for(k of['shadowColor','shadowBlur','shadowOffsetX','shadowOffsetY','filter'])\
+                 Object.defineProperty(x,k,{set(){},get(){}});\n";
+    write_corpus(&work.join("plain.json"), &cases, inert);
+    let bin = env!("CARGO_BIN_EXE_dweet");
+    let common = ["--frames", &run, "--png-frames", &list];
+    let fx = p("fx.json");
+    let plain = p("plain.json");
+    node(
+        root,
+        "tests/corpus/node_run.mjs",
+        &[
+            &["--corpus", &fx, "--out", &p("node"), "--quiet"][..],
+            &common,
+        ]
+        .concat(),
+    );
+    for (corpus, out) in [(&fx, "ours"), (&plain, "plain")] {
+        node(
+            root,
+            "tests/corpus/ours_run.mjs",
+            &[
+                &["--bin", bin, "--corpus", corpus, "--out", &p(out)][..],
+                &common,
+            ]
+            .concat(),
+        );
+        let json = p(&format!("{out}.json"));
+        node(
+            root,
+            "tests/corpus/compare.mjs",
+            &["--ours", &p(out), "--node", &p("node"), "--json", &json],
+        );
+    }
+    let ours = psnrs(&work.join("ours.json"));
+    let without = psnrs(&work.join("plain.json"));
+    assert_eq!(ours.len(), cases.len(), "every case compared: {ours:?}");
+    assert_eq!(without.len(), cases.len());
+    for ((id, db), (_, bare)) in ours.iter().zip(&without) {
+        let name = &cases[*id as usize - 1].0;
+        eprintln!("{name}: {db:.2} dB against Skia ({bare:.2} dB without the effects)");
+        assert!(*db >= 45.0, "{name}: {db:.2} dB against Skia");
+        assert!(
+            *bare < 35.0,
+            "{name}: {bare:.2} dB even without the effects"
+        );
+    }
 }
