@@ -14,6 +14,16 @@
 //! so with `lighter` and friends it differs where a shape overlaps its own shadow (a named
 //! difference; `source-over`, the corpus's mode, gives the same pixels either way).
 //!
+//! Skia blurs a shadow two ways (`SkBlurMaskFilterImpl`), and so does this: a single
+//! axis-aligned rect at least `6 sigma + 3` px wide and tall goes through its nine-patch, whose
+//! analytic `BlurRect` rounds the rect's edges to whole pixels and integrates three boxes
+//! `shadowBlur` wide (`shadow_rect.rs`, [`Shadow::rect_kernel`]); everything else (paths,
+//! strokes, text, images, smaller rects) has its anti-aliased coverage mask blurred by
+//! `SkMaskBlurFilter`, three boxes of the SVG window for sigma ([`Shadow::kernel`]). Sigma is
+//! capped at 128, as Skia caps it. A named difference: for an odd `ceil(6 sigma)` Skia's
+//! nine-patch sometimes moves both edges of a fractional rect half a pixel inwards (measured,
+//! cause not found); this rounds them only.
+//!
 //! The blur touches only the shape's box plus the blur's reach, clipped to what can land on the
 //! canvas, so a small shadowed rect costs a small blur whatever the canvas size.
 
@@ -22,6 +32,9 @@ use super::state::IntoPaint;
 use super::{Context, Paint};
 use crate::color::Color;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
+
+/// Skia caps a blur mask filter's sigma at 128 (`shadowBlur` 256).
+const MAX_SHADOW_SIGMA: f64 = 128.0;
 
 /// The shadow state, saved and restored with the rest of the drawing state.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,24 +66,38 @@ impl Shadow {
         self.color.a != 0 && (self.blur != 0.0 || self.offset_x != 0.0 || self.offset_y != 0.0)
     }
 
-    /// The blur kernel (sigma = `shadowBlur / 2`), or `None` for a sharp shadow.
-    ///
-    /// Skia (measured through `@napi-rs/canvas`, shadows of a 300 px edge at `shadowBlur` 4 to
-    /// 200) blurs a shadow with three boxes whose window is `shadowBlur` itself, rounded, while
-    /// sigma is under 50 (`shadowBlur` < 100): within one level of its pixels at 10..99, where
-    /// the SVG window for sigma (`filter: blur()`'s, which Skia matches exactly) is 5 off. From
-    /// sigma 50 on it uses the SVG window for sigma (within one level). This does the same.
+    /// The sigma Skia blurs a shadow with: `shadowBlur / 2`, at most 128 (Skia's
+    /// `computeXformedSigma` cap for a blur mask filter).
+    pub fn sigma(&self) -> f64 {
+        (self.blur / 2.0).min(MAX_SHADOW_SIGMA)
+    }
+
+    /// The blur kernel of a shadow cast by a path (or a rect too small for Skia's nine-patch),
+    /// or `None` for a sharp shadow: Skia rasterises the shape's coverage mask and blurs it with
+    /// `SkMaskBlurFilter`, three boxes of the SVG window for sigma from sigma 2 on, a sampled
+    /// Gaussian below ([`Kernel::new`]). Measured through `@napi-rs/canvas` on arcs and small
+    /// rects: within a level or two of Skia's pixels.
     pub fn kernel(&self) -> Option<Kernel> {
-        let sigma = self.blur / 2.0;
-        if (2.0..50.0).contains(&sigma) {
-            return Some(Kernel::boxes((self.blur + 0.5).floor() as usize));
+        Kernel::new(self.sigma())
+    }
+
+    /// The kernel of the shadow of a rect drawn through Skia's nine-patch (see
+    /// `shadow_rect.rs`): Skia's analytic `BlurRect` integrates three boxes `2 * sigma` =
+    /// `shadowBlur` wide, which three boxes of that window, rounded, give within one level
+    /// (measured: the edge of a 1000 px rect's shadow at `shadowBlur` 1..40, at most 2 levels
+    /// from 4 on).
+    pub fn rect_kernel(&self) -> Option<Kernel> {
+        let sigma = self.sigma();
+        if sigma < 2.0 {
+            return Kernel::new(sigma);
         }
-        Kernel::new(sigma)
+        Some(Kernel::boxes((2.0 * sigma + 0.5).floor() as usize))
     }
 
     /// How far, in pixels, the blur spreads the shadow past the shape.
     pub fn reach(&self) -> i64 {
-        self.kernel().map_or(0, |k| k.reach() as i64)
+        let r = |k: Option<Kernel>| k.map_or(0, |k| k.reach() as i64);
+        r(self.kernel()).max(r(self.rect_kernel()))
     }
 }
 

@@ -11,6 +11,11 @@
 //! coverage against exact coverage: at most 2 levels, tested in `fast_rect_shadow_matches_the_general_path`.
 //! Used for the modes that neither clear outside the source nor blend non-separably (the
 //! others go through the general path).
+//!
+//! When Skia would draw the shadow through its nine-patch ([`nine_patch`]: the rect large
+//! enough for the blur), the rect's edges are rounded to whole pixels first and the blur is
+//! [`Shadow::rect_kernel`](super::Shadow::rect_kernel), as Skia's `BlurRect` does; otherwise
+//! the exact coverage is blurred with the mask-blur kernel, as Skia blurs a small rect's mask.
 
 use super::blend;
 use super::composite::Shape;
@@ -55,6 +60,14 @@ impl Context {
         if ![l, t, r, b].iter().all(|v| v.is_finite()) {
             return false;
         }
+        // Skia's nine-patch rounds the rect's edges and blurs it analytically; otherwise its
+        // coverage mask (exact, as Skia's rect coverage is) goes through the mask blur.
+        let (kernel, [l, t, r, b]) = if nine_patch([l, t, r, b], s.sigma()) {
+            let round = |v: f64| (v + 0.5).floor();
+            (s.rect_kernel(), [round(l), round(t), round(r), round(b)])
+        } else {
+            (s.kernel(), [l, t, r, b])
+        };
         let Some(canvas) = self.canvas_box() else {
             return true;
         };
@@ -73,8 +86,8 @@ impl Context {
             return true;
         };
         let buf = out.grow(reach);
-        let bx = profile(buf.x0, buf.width(), l, r, &s);
-        let by = profile(buf.y0, buf.height(), t, b, &s);
+        let bx = profile(buf.x0, buf.width(), l, r, kernel.as_ref());
+        let by = profile(buf.y0, buf.height(), t, b, kernel.as_ref());
         let (ox, oy) = ((out.x0 - buf.x0) as usize, (out.y0 - buf.y0) as usize);
         let Some(mut row) = Pixmap::new(out.width() as u32, 1) else {
             return true;
@@ -120,8 +133,33 @@ impl Context {
     }
 }
 
+/// True when Skia draws the blurred shadow of the device rect `[l, t, r, b]` through its
+/// nine-patch (`SkBlurMaskFilterImpl::filterRectsToNine` with `BlurRect`): a blur at all, the
+/// rect within 32767 of the origin, and at least `2 * pad + 3` pixels (`pad = ceil(6 sigma) / 2`)
+/// wide and tall once rounded out, so that a stretchable middle remains. Skia's own sums, in f32.
+fn nine_patch([l, t, r, b]: [f64; 4], sigma: f64) -> bool {
+    let sigma = sigma as f32;
+    let profile = (6.0 * sigma).ceil() as i64;
+    if profile <= 0 || super::blur::Kernel::new(sigma as f64).is_none() {
+        return false;
+    }
+    let pad = (profile / 2) as f32;
+    let [l, t, r, b] = [l as f32, t as f32, r as f32, b as f32];
+    let far = 32767.0;
+    if l < -far || t < -far || r > far || b > far || r - l > far || b - t > far {
+        return false;
+    }
+    let round = |v: f32| (v + 0.5).floor() as i64;
+    let fits = |lo: f32, hi: f32| {
+        let dst = round(hi + pad) - round(lo - pad);
+        let src = hi.ceil() as i64 - lo.floor() as i64;
+        src - (dst - src + 3) >= 0
+    };
+    fits(l, r) && fits(t, b)
+}
+
 /// The blurred coverage of the extent `lo..hi` over the pixels `x0 .. x0 + n`.
-fn profile(x0: i64, n: usize, lo: f64, hi: f64, s: &super::Shadow) -> Vec<u8> {
+fn profile(x0: i64, n: usize, lo: f64, hi: f64, k: Option<&super::blur::Kernel>) -> Vec<u8> {
     let mut line: Vec<u8> = (0..n)
         .map(|i| {
             let p = (x0 + i as i64) as f64;
@@ -129,8 +167,8 @@ fn profile(x0: i64, n: usize, lo: f64, hi: f64, s: &super::Shadow) -> Vec<u8> {
             (cover * 255.0).round() as u8
         })
         .collect();
-    if let Some(k) = s.kernel() {
-        super::blur::blur_rows(&mut line, n, 1, 1, &k);
+    if let Some(k) = k {
+        super::blur::blur_rows(&mut line, n, 1, 1, k);
     }
     line
 }
@@ -180,7 +218,7 @@ mod tests {
         for (rect, blur, ox, oy, scale) in [
             ((20.3, 30.0, 60.0, 40.7), 20.0, 5.0, 70.0, 1.0),
             ((-50.0, -20.0, 400.0, 90.0), 99.0, 0.0, 0.0, 1.0),
-            ((10.0, 10.0, 30.0, 12.0), 3.0, -4.5, 7.25, 2.5),
+            ((10.0, 10.0, 4.0, 3.0), 12.0, -4.5, 7.25, 2.5),
             ((100.0, 50.0, -40.0, -30.0), 160.0, 30.0, 0.0, 1.0),
         ] {
             let draw = |fast: bool| {
@@ -224,6 +262,40 @@ mod tests {
             assert!(worst <= 2, "{rect:?} blur {blur}: {worst} levels apart");
             assert!(a.pixmap().unwrap().pixels().iter().any(|p| p.blue() > 0));
         }
+    }
+
+    #[test]
+    fn nine_patch_rects_round_their_edges_as_skia() {
+        // Skia (measured through @napi-rs/canvas): the shadow of a rect wide enough for its
+        // nine-patch has its edges at whole pixels, rounded (shadowBlur 10: left edge 100.3
+        // casts the shadow of 100, 100.7 that of 101); a path keeps the fraction.
+        let shadow = |l: f64, rect: bool| {
+            let mut x = Context::with_size(1000, 100);
+            x.set_shadow_color("#000");
+            x.set_shadow_blur(10.0);
+            x.set_shadow_offset_x(500.0);
+            if rect {
+                x.fill_rect(l, -100.0, 200.0, 300.0);
+            } else {
+                x.move_to(l, -100.0);
+                x.line_to(l + 200.0, -100.0);
+                x.line_to(l + 200.0, 200.0);
+                x.line_to(l, 200.0);
+                x.line_to(l, -100.0);
+                x.line_to(l + 1.0, 0.0); // not a rect any more, the same coverage
+                x.fill();
+            }
+            let p = x.pixmap().unwrap();
+            (560..840)
+                .map(|i| p.pixel(i, 50).unwrap().alpha())
+                .collect::<Vec<u8>>()
+        };
+        assert_eq!(shadow(100.3, true), shadow(100.0, true));
+        assert_eq!(shadow(100.7, true), shadow(101.0, true));
+        assert_ne!(shadow(100.3, true), shadow(100.3, false));
+        // Too small for the nine-patch (sigma 5 needs 2 * 15 + 3 px): no rounding.
+        assert!(!nine_patch([100.3, 0.0, 130.0, 300.0], 5.0));
+        assert!(nine_patch([100.3, 0.0, 133.5, 300.0], 5.0));
     }
 
     #[test]
