@@ -20,7 +20,7 @@
 use super::blend;
 use super::composite::Shape;
 use super::effects::Box;
-use super::Context;
+use super::{CompositeOp, Context};
 use tiny_skia::{
     FilterQuality, Mask, Path, PathSegment, Pixmap, PixmapPaint, PremultipliedColorU8, Transform,
 };
@@ -107,6 +107,10 @@ impl Context {
             return true;
         };
         let rows = &by[oy..oy + out.height()];
+        if op == CompositeOp::SourceOver {
+            source_over_rows(pixmap, &row, rows, &out, alpha, clip);
+            return true;
+        }
         let mut y = 0;
         while y < rows.len() {
             let v = rows[y];
@@ -131,6 +135,64 @@ impl Context {
         }
         true
     }
+}
+
+/// Blends the tinted `row` (the shadow's columns over `out`), scaled by each row's weight in
+/// `rows` and by `alpha`, source-over into `out` of the canvas, inside `clip`: the per-pixel
+/// sums of tiny-skia's `draw_pixmap` with an opacity, in integers (within a level of it), a
+/// few times faster than a pattern-shaded `draw_pixmap` per row. Dweet 18044 (40 rects of
+/// `shadowBlur` 49..149 a frame) spends its frame here.
+fn source_over_rows(
+    pixmap: &mut Pixmap,
+    row: &Pixmap,
+    rows: &[u8],
+    out: &Box,
+    alpha: f32,
+    clip: Option<&Mask>,
+) {
+    let stride = pixmap.width() as usize;
+    let (x0, w) = (out.x0 as usize, out.width());
+    let a = (alpha.clamp(0.0, 1.0) * 255.0).round() as u32;
+    let src = row.data();
+    let mask = clip.map(|m| m.data());
+    let dst = pixmap.data_mut();
+    for (j, &v) in rows.iter().enumerate() {
+        let weight = div255(v as u32 * a);
+        if weight == 0 {
+            continue;
+        }
+        let at = (out.y0 as usize + j) * stride + x0;
+        let line = &mut dst[at * 4..(at + w) * 4];
+        let cover = mask.map(|m| &m[at..at + w]);
+        for (i, (d, s)) in line
+            .chunks_exact_mut(4)
+            .zip(src.chunks_exact(4))
+            .enumerate()
+        {
+            let k = match cover {
+                Some(m) => div255(weight * m[i] as u32),
+                None => weight,
+            };
+            let sa = div255(s[3] as u32 * k);
+            if sa == 0 {
+                continue;
+            }
+            let inv = 255 - sa;
+            let na = (sa + div255(d[3] as u32 * inv)).min(255);
+            for c in 0..3 {
+                let v = div255(s[c] as u32 * k) + div255(d[c] as u32 * inv);
+                d[c] = v.min(na) as u8; // premultiplied: a channel never exceeds alpha
+            }
+            d[3] = na as u8;
+        }
+    }
+}
+
+/// `round(v / 255)` for `v <= 255 * 255`, without a division.
+#[inline]
+fn div255(v: u32) -> u32 {
+    let v = v + 128;
+    (v + (v >> 8)) >> 8
 }
 
 /// True when Skia draws the blurred shadow of the device rect `[l, t, r, b]` through its
