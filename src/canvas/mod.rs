@@ -16,6 +16,8 @@
 //! - [`dash`]: `setLineDash`, `lineDashOffset`, and stroking with dashes;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
 //! - [`draw_image`]: `drawImage` of the canvas onto itself;
+//! - [`shadow`], [`filter`], [`effects`], [`blur`]: `shadow*` and `filter`, drawing a shape
+//!   through a layer that is blurred, filtered and composited;
 //! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
 //!   overflowing coordinates);
 //! - [`image`]: `getImageData`/`putImageData`;
@@ -28,12 +30,15 @@
 
 pub mod arc;
 mod blend;
+pub mod blur;
 pub mod clip;
 pub mod composite;
 pub mod curves;
 pub mod dash;
 pub mod draw_image;
+pub mod effects;
 pub mod faces;
+pub mod filter;
 pub mod font;
 pub mod glyphs;
 mod guard;
@@ -41,6 +46,8 @@ pub mod image;
 pub mod path;
 pub mod path2d;
 pub mod rect;
+pub mod shadow;
+mod shadow_rect;
 pub mod state;
 pub mod style;
 pub mod svg_path;
@@ -49,9 +56,11 @@ pub mod text;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
 pub use composite::CompositeOp;
+pub use filter::CanvasFilter;
 pub use image::ImageData;
 pub use path::FillRule;
 pub use path2d::Path2D;
+pub use shadow::Shadow;
 pub use state::{DrawState, LineCap, LineJoin, Paint};
 pub use style::{CanvasStyle, Filter};
 pub use text::{TextAlign, TextBaseline, TextMetrics};

@@ -203,6 +203,10 @@ pub struct DrawState {
     pub line_dash: Vec<f64>,
     /// `lineDashOffset`. Default: 0.
     pub line_dash_offset: f64,
+    /// `shadowColor`, `shadowBlur`, `shadowOffsetX/Y` (shadow.rs). Default: no shadow.
+    pub shadow: super::Shadow,
+    /// `filter` (filter.rs). Default: `none`.
+    pub filter: super::CanvasFilter,
 }
 
 impl Default for DrawState {
@@ -224,6 +228,8 @@ impl Default for DrawState {
             clip: None,
             line_dash: Vec::new(),
             line_dash_offset: 0.0,
+            shadow: super::Shadow::default(),
+            filter: super::CanvasFilter::default(),
         }
     }
 }
