@@ -11,7 +11,7 @@
 //! `saturation`, `color`, `luminosity`) also go through a layer, blended by `blend.rs`
 //! because tiny-skia gets their clipping wrong.
 
-use super::{blend, guard, Context};
+use super::{blend, guard, legacy_blend, Context};
 use crate::color::Color;
 use tiny_skia::{
     BlendMode, FillRule as SkFillRule, Mask, Path, Pixmap, PixmapPaint, Stroke, Transform,
@@ -164,6 +164,68 @@ impl Context {
         paint.set_color(c);
         paint.anti_alias = true;
         self.composite_paint(path, shape, paint, transform);
+    }
+
+    /// [`paint_shape`](Self::paint_shape) for path fills and strokes: a `source-over` draw
+    /// without a clip takes Skia's legacy blend ([`legacy_blend`]) over tiny-skia's coverage
+    /// (a mask for a fill, an opaque layer's alpha for a stroke, so thin strokes keep
+    /// tiny-skia's hairlines), as Chrome blends solid colours. Anything else goes to
+    /// `paint_shape`. Text keeps `paint_shape`: Skia blends glyph masks with other arithmetic.
+    pub(crate) fn paint_shape_solid(
+        &mut self,
+        path: &Path,
+        shape: Shape<'_>,
+        color: Color,
+        transform: Transform,
+    ) {
+        if self.state.composite != CompositeOp::SourceOver || self.state.clip.is_some() {
+            return self.paint_shape(path, shape, color, transform);
+        }
+        let src = legacy_blend::paint_color(color, self.state.global_alpha);
+        let Some(pixmap) = self.pixmap.as_mut() else {
+            return;
+        };
+        let (w, h) = (pixmap.width(), pixmap.height());
+        let mut paint = tiny_skia::Paint::default();
+        paint.anti_alias = true;
+        let Some(safe) = guard::make_safe(path, &shape, transform, &mut paint, w, h) else {
+            return;
+        };
+        if src[3] == 0 {
+            return;
+        }
+        let (path, shape, transform) = (safe.path(), safe.shape(&shape), safe.transform());
+        let Some((x0, y0, x1, y1)) = device_bounds(path, &shape, transform, w, h) else {
+            return;
+        };
+        let (lw, lh) = (x1 - x0, y1 - y0);
+        let ts = transform.post_translate(-(x0 as f32), -(y0 as f32));
+        let stride = w as usize * 4;
+        let (x0, y0, lw_us) = (x0 as usize, y0 as usize, lw as usize);
+        let blend_rows = |data: &mut [u8], cov: &mut dyn Iterator<Item = &[u8]>| {
+            for (j, row_cov) in cov.enumerate() {
+                let base = (y0 + j) * stride + x0 * 4;
+                legacy_blend::blend_coverage(&mut data[base..base + lw_us * 4], src, row_cov);
+            }
+        };
+        match shape {
+            Shape::Fill(rule) => {
+                let Some(mut mask) = Mask::new(lw, lh) else {
+                    return;
+                };
+                mask.fill_path(path, rule, true, ts);
+                blend_rows(pixmap.data_mut(), &mut mask.data().chunks(lw_us));
+            }
+            Shape::Stroke(stroke) => {
+                let Some(mut layer) = Pixmap::new(lw, lh) else {
+                    return;
+                };
+                paint.set_color(tiny_skia::Color::WHITE);
+                layer.stroke_path(path, &paint, stroke, ts, None);
+                let alpha: Vec<u8> = layer.data().chunks_exact(4).map(|p| p[3]).collect();
+                blend_rows(pixmap.data_mut(), &mut alpha.chunks(lw_us));
+            }
+        }
     }
 
     /// [`composite_paint`](Self::composite_paint) (in `clip.rs`) without the clipping region:

@@ -65,11 +65,11 @@ impl Context {
             ..stroke.clone()
         };
         match self.stroke_dash() {
-            None => self.paint_shape(path, Shape::Stroke(&stroke), color, ts),
+            None => self.paint_shape_solid(path, Shape::Stroke(&stroke), color, ts),
             Some(dash) => {
                 let res = PathStroker::compute_resolution_scale(&ts);
                 if let Some(dashed) = path.dash(&dash, res) {
-                    self.paint_shape(&dashed, Shape::Stroke(&stroke), color, ts);
+                    self.paint_shape_solid(&dashed, Shape::Stroke(&stroke), color, ts);
                 }
             }
         }

@@ -38,6 +38,7 @@ pub mod font;
 pub mod glyphs;
 mod guard;
 pub mod image;
+pub(crate) mod legacy_blend;
 pub mod path;
 pub mod path2d;
 pub mod rect;

@@ -193,7 +193,7 @@ impl Context {
             return;
         };
         let color = self.state.fill.color();
-        self.paint_shape(
+        self.paint_shape_solid(
             &path,
             Shape::Fill(rule.to_skia()),
             color,

@@ -248,7 +248,7 @@ impl Context {
             return;
         }
         let color = self.state.fill.color();
-        self.paint_shape(
+        self.paint_shape_solid(
             &p,
             super::composite::Shape::Fill(rule.to_skia()),
             color,

@@ -9,7 +9,7 @@
 //! steps aside; `clearRect` clears only inside the clip, as the spec says.
 
 use super::composite::Shape;
-use super::{finite, guard, CompositeOp, Context};
+use super::{finite, guard, legacy_blend, CompositeOp, Context};
 use tiny_skia::{FillRule, PathBuilder, Rect};
 
 impl Context {
@@ -24,13 +24,24 @@ impl Context {
         if ![x, y, x + w, y + h].into_iter().all(guard::fits_f32) {
             return;
         }
-        if self.fill_rect_fast(x, y, w, h) {
+        if self.fill_rect_fast(x, y, w, h) || self.fill_rect_legacy(x, y, w, h) {
             return;
         }
-        self.fill_rect_general(x, y, w, h);
+        // Any other transform: Skia fills the rect as a path.
+        let Some(path) = rect_path(x, y, w, h) else {
+            return;
+        };
+        let ts = self.state.transform;
+        if !ts.is_invertible() {
+            return;
+        }
+        let color = self.state.fill.color();
+        let shape = Shape::Fill(FillRule::Winding);
+        self.paint_shape_solid(&path, shape, color, ts.to_skia());
     }
 
-    /// `fillRect` through the general path only (tiny-skia's rasteriser), for tests and benches.
+    /// `fillRect` through the general path only (tiny-skia's rasteriser and blend), for tests
+    /// and benches.
     pub fn fill_rect_general(&mut self, x: f64, y: f64, w: f64, h: f64) {
         if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
             return;
@@ -44,6 +55,47 @@ impl Context {
         }
         let color = self.state.fill.color();
         self.paint_shape(&path, Shape::Fill(FillRule::Winding), color, ts.to_skia());
+    }
+
+    /// Skia's own rect fill for a solid colour `source-over` under a scale/translate transform
+    /// without a clip: `SkScan::AntiFillRect` coverage and the legacy blend
+    /// ([`legacy_blend`](super::legacy_blend)). Returns false when it does not apply.
+    fn fill_rect_legacy(&mut self, x: f64, y: f64, w: f64, h: f64) -> bool {
+        let st = &self.state;
+        let m = st.transform;
+        if st.composite != CompositeOp::SourceOver || st.clip.is_some() {
+            return false;
+        }
+        if m.b != 0.0 || m.c != 0.0 || !m.is_invertible() {
+            return false;
+        }
+        let src = legacy_blend::paint_color(st.fill.color(), st.global_alpha);
+        // Skia maps the f32 rect with the f32 matrix.
+        let (sx, sy, tx, ty) = (m.a as f32, m.d as f32, m.e as f32, m.f as f32);
+        let (l, t) = (x as f32, y as f32);
+        let (r, b) = (l + w as f32, t + h as f32);
+        let (x0, x1) = (l * sx + tx, r * sx + tx);
+        let (y0, y1) = (t * sy + ty, b * sy + ty);
+        if ![x0, x1, y0, y1].iter().all(|v| v.is_finite()) {
+            return false; // the general path rejects it in device space
+        }
+        let Some(p) = self.pixmap.as_mut() else {
+            return true;
+        };
+        let (cw, ch) = (p.width() as f32, p.height() as f32);
+        let (l, r) = (x0.min(x1).max(0.0), x0.max(x1).min(cw));
+        let (t, b) = (y0.min(y1).max(0.0), y0.max(y1).min(ch));
+        if !(l < r && t < b) {
+            return true;
+        }
+        let width = p.width() as usize;
+        let mut target = legacy_blend::Target {
+            data: p.data_mut(),
+            width,
+        };
+        let d8 = legacy_blend::to_dot8;
+        legacy_blend::fill_rect_dot8(&mut target, d8(l), d8(t), d8(r), d8(b), src);
+        true
     }
 
     /// The fast path; returns false when it does not apply.
