@@ -291,7 +291,9 @@ fn bounded_layer_equals_a_canvas_sized_layer() {
         layer.set_fill_style("rgba(0,0,255,.7)");
         layer.translate(32.0, 32.0);
         layer.rotate(0.3);
-        layer.fill_rect(-15.3, -9.7, 30.1, 19.9);
+        // tiny-skia's own fill, as the layer of those operations is drawn (a source-over
+        // fill_rect would take Skia's legacy blend).
+        layer.fill_rect_general(-15.3, -9.7, 30.1, 19.9);
         let mut want = tiny_skia::Pixmap::new(64, 64).unwrap();
         want.fill(tiny_skia::Color::from_rgba8(255, 0, 0, 255));
         let pp = tiny_skia::PixmapPaint {

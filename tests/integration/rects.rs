@@ -1,4 +1,4 @@
-//! `fillRect`, `clearRect`, `strokeRect`; the fast path against the general path; colours from
+//! `fillRect`, `clearRect`, `strokeRect`; fillRect against the general path; colours from
 //! `R()` and every kind of CSS string; the `default` dweet's bars where they must be.
 
 use crate::util::{area, assert_rel, blank, bytes, cov, px};
@@ -136,7 +136,8 @@ fn copy_fast_path_clears_outside() {
     assert_eq!(px(&x, 7, 7), [0; 4]);
 }
 
-/// Both paths from the same state; returns (fast, general) canvases.
+/// `fill_rect` and the general path (tiny-skia's rasteriser and blend) from the same state;
+/// returns (fill_rect's, general) canvases.
 fn both(setup: impl Fn(&mut Context), rect: (f64, f64, f64, f64)) -> (Vec<u8>, Vec<u8>) {
     let (mut a, mut b) = (Context::with_size(48, 40), Context::with_size(48, 40));
     for c in [&mut a, &mut b] {
@@ -153,7 +154,7 @@ fn both(setup: impl Fn(&mut Context), rect: (f64, f64, f64, f64)) -> (Vec<u8>, V
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
     #[test]
-    fn fast_path_is_bit_identical_to_the_general_path(
+    fn fill_rect_is_the_general_path_on_whole_opaque_rects_and_close_elsewhere(
         x0 in -20i32..60, y0 in -20i32..50, w in -40i32..40, h in -40i32..40,
         tx in -8i32..8, ty in -8i32..8, copy in any::<bool>(),
         style in prop::sample::select(vec!["#3a7", "white", "rgb(1,2,3)", "hsl(30,50%,50%)",
@@ -170,7 +171,17 @@ proptest! {
             }
         };
         let (fast, general) = both(setup, (x0 as f64 + frac, y0 as f64, w as f64, h as f64));
-        prop_assert!(fast == general);
+        // An opaque colour on whole pixels (the fast path, or the legacy blend's plain write)
+        // and `copy` (tiny-skia's pipeline either way) are bit-identical. Translucent
+        // source-over takes Skia's legacy blend, which truncates where tiny-skia rounds, and
+        // fractional edges take Skia's 8-bit rect coverage: a few levels apart.
+        let opaque = !style.contains('.') && style != "#0000" && alpha == 1.0;
+        if copy || (opaque && frac == 0.0) {
+            prop_assert!(fast == general);
+        } else {
+            let worst = fast.iter().zip(&general).map(|(p, q)| p.abs_diff(*q)).max().unwrap();
+            prop_assert!(worst <= 3, "worst {}", worst);
+        }
     }
 }
 
