@@ -82,10 +82,22 @@ pub(crate) fn blend_span(row: &mut [u8], src: [u8; 4]) {
 }
 
 /// Blends `src` over a run of pixels, pixel `i` with coverage `cov[i]` (a scanline of a mask).
+/// Runs of full coverage go through [`blend_span`].
 pub(crate) fn blend_coverage(row: &mut [u8], src: [u8; 4], cov: &[u8]) {
-    for (d, &aa) in row.chunks_exact_mut(4).zip(cov) {
-        if aa != 0 {
-            blend_px(d, src, aa);
+    let n = cov.len().min(row.len() / 4);
+    let mut i = 0;
+    while i < n {
+        match cov[i] {
+            0 => i += 1,
+            255 => {
+                let end = cov[i..n].iter().position(|&a| a != 255).map_or(n, |k| i + k);
+                blend_span(&mut row[i * 4..end * 4], src);
+                i = end;
+            }
+            aa => {
+                blend_px(&mut row[i * 4..i * 4 + 4], src, aa);
+                i += 1;
+            }
         }
     }
 }
@@ -276,6 +288,19 @@ mod tests {
             }
             assert_eq!(row, want, "alpha {a}");
         }
+    }
+
+    #[test]
+    fn blend_coverage_equals_blend_px_per_pixel() {
+        let cov: Vec<u8> = (0..40).map(|i| [0, 255, 255, 7, 128, 255, 0, 254][i % 8]).collect();
+        let src = [10, 20, 30, 60];
+        let mut row: Vec<u8> = (0..160).map(|i| (i * 37 % 256) as u8).collect();
+        let mut want = row.clone();
+        blend_coverage(&mut row, src, &cov);
+        for (px, &aa) in want.chunks_exact_mut(4).zip(&cov) {
+            blend_px(px, src, aa);
+        }
+        assert_eq!(row, want);
     }
 
     #[test]
