@@ -23,7 +23,9 @@ use std::process::Command;
 fn missing(root: &Path) -> Option<String> {
     match Command::new("node").arg("--version").output() {
         Err(e) => return Some(format!("node is not installed ({e})")),
-        Ok(o) if !o.status.success() => return Some(format!("node --version failed: {}", o.status)),
+        Ok(o) if !o.status.success() => {
+            return Some(format!("node --version failed: {}", o.status))
+        }
         Ok(_) => {}
     }
     let pkg = root.join("tests/skia/node_modules/@napi-rs/canvas");
@@ -47,7 +49,14 @@ fn cases(n: usize, seed: u32, kinds: &str) -> Option<Vec<serde_json::Value>> {
     }
     let out = Command::new("node")
         .arg(root.join("tests/skia/blend_cases.mjs"))
-        .args(["--n", &n.to_string(), "--seed", &seed.to_string(), "--kinds", kinds])
+        .args([
+            "--n",
+            &n.to_string(),
+            "--seed",
+            &seed.to_string(),
+            "--kinds",
+            kinds,
+        ])
         .current_dir(root)
         .output()
         .expect("running node");
@@ -93,7 +102,10 @@ fn f(v: &serde_json::Value) -> f64 {
 
 /// Replays one case; returns (ours, Skia's) bytes.
 fn replay(c: &serde_json::Value) -> (Vec<u8>, Vec<u8>) {
-    let (w, h) = (c["w"].as_u64().unwrap() as u32, c["h"].as_u64().unwrap() as u32);
+    let (w, h) = (
+        c["w"].as_u64().unwrap() as u32,
+        c["h"].as_u64().unwrap() as u32,
+    );
     let mut x = Context::with_size(w, h);
     x.pixmap_mut()
         .unwrap()
@@ -123,7 +135,14 @@ fn replay(c: &serde_json::Value) -> (Vec<u8>, Vec<u8>) {
         "arc" => {
             x.set_fill_style(style);
             x.begin_path();
-            x.arc(f(&op["x"]), f(&op["y"]), f(&op["r"]), 0.0, std::f64::consts::TAU, false);
+            x.arc(
+                f(&op["x"]),
+                f(&op["y"]),
+                f(&op["r"]),
+                0.0,
+                std::f64::consts::TAU,
+                false,
+            );
             x.fill();
         }
         "poly" => {
@@ -198,7 +217,10 @@ fn measure(kinds: &str, seed: u32, keep: impl Fn(&serde_json::Value) -> bool) ->
             }
         }
     }
-    eprintln!("{kinds}: {a:?}, {:.2}% of pixels differ", a.share_differ() * 100.0);
+    eprintln!(
+        "{kinds}: {a:?}, {:.2}% of pixels differ",
+        a.share_differ() * 100.0
+    );
     Some(a)
 }
 

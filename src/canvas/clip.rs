@@ -11,8 +11,9 @@
 //! (those that clear outside the shape, and the non-separable blends) are drawn unclipped and
 //! then blended back with the canvas as it was by the mask's coverage: outside the clip the
 //! canvas stays as it was, as the spec says ("clear outside" only clears inside the clip).
-//! `fillRect`'s fast path steps aside when a clip is set, `clearRect` passes the mask itself,
-//! and `putImageData` ignores the clip, as the spec says.
+//! `fillRect`'s fast path and the legacy blend (`legacy_blend.rs`) step aside when a clip is
+//! set, `clearRect` passes the mask itself, and `putImageData` ignores the clip, as the spec
+//! says.
 
 use super::composite::Shape;
 use super::path::FillRule;

@@ -10,6 +10,10 @@
 //! there, and the rest of the canvas is cleared. The four non-separable modes (`hue`,
 //! `saturation`, `color`, `luminosity`) also go through a layer, blended by `blend.rs`
 //! because tiny-skia gets their clipping wrong.
+//!
+//! A solid-colour `source-over` path fill or stroke without a clip
+//! (`Context::paint_shape_solid`) takes tiny-skia's coverage but Skia's legacy blend
+//! (`legacy_blend.rs`), as Chrome's software canvas blends solid colours.
 
 use super::{blend, guard, legacy_blend, Context};
 use crate::color::Color;

@@ -90,7 +90,10 @@ pub(crate) fn blend_coverage(row: &mut [u8], src: [u8; 4], cov: &[u8]) {
         match cov[i] {
             0 => i += 1,
             255 => {
-                let end = cov[i..n].iter().position(|&a| a != 255).map_or(n, |k| i + k);
+                let end = cov[i..n]
+                    .iter()
+                    .position(|&a| a != 255)
+                    .map_or(n, |k| i + k);
                 blend_span(&mut row[i * 4..end * 4], src);
                 i = end;
             }
@@ -221,7 +224,12 @@ mod tests {
 
     #[test]
     fn paint_colour_folds_global_alpha_in_8_bits() {
-        let c = Color { r: 200, g: 100, b: 50, a: 77 };
+        let c = Color {
+            r: 200,
+            g: 100,
+            b: 50,
+            a: 77,
+        };
         assert_eq!(paint_color(c, 1.0), [60, 30, 15, 77]);
         // round(77 * 0.5) = 39 (38.5 rounds up)
         assert_eq!(paint_color(c, 0.5), [31, 15, 8, 39]);
@@ -230,7 +238,15 @@ mod tests {
 
     /// One fill of `rgba(0,0,0,.1)` over the whole span, `n` times, from white.
     fn fade(n: usize) -> u8 {
-        let black = paint_color(Color { r: 0, g: 0, b: 0, a: 26 }, 1.0);
+        let black = paint_color(
+            Color {
+                r: 0,
+                g: 0,
+                b: 0,
+                a: 26,
+            },
+            1.0,
+        );
         let mut row = [255u8; 4 * 40];
         for _ in 0..n {
             blend_span(&mut row, black);
@@ -258,7 +274,15 @@ mod tests {
     #[test]
     fn partial_coverage_scales_the_colour_first() {
         // rgba(200,100,50,.3) at coverage 128 over mid grey.
-        let src = paint_color(Color { r: 200, g: 100, b: 50, a: 77 }, 1.0);
+        let src = paint_color(
+            Color {
+                r: 200,
+                g: 100,
+                b: 50,
+                a: 77,
+            },
+            1.0,
+        );
         let mut d = [127u8, 127, 127, 255];
         blend_px(&mut d, src, 128);
         // sc = src * 129 >> 8 = [30, 15, 7, 38]; d' = sc + 127 * 218 >> 8 = sc + 108
@@ -292,7 +316,9 @@ mod tests {
 
     #[test]
     fn blend_coverage_equals_blend_px_per_pixel() {
-        let cov: Vec<u8> = (0..40).map(|i| [0, 255, 255, 7, 128, 255, 0, 254][i % 8]).collect();
+        let cov: Vec<u8> = (0..40)
+            .map(|i| [0, 255, 255, 7, 128, 255, 0, 254][i % 8])
+            .collect();
         let src = [10, 20, 30, 60];
         let mut row: Vec<u8> = (0..160).map(|i| (i * 37 % 256) as u8).collect();
         let mut want = row.clone();
@@ -307,12 +333,18 @@ mod tests {
     fn rect_edges_get_their_fractional_coverage() {
         // x 1.25..3.5, y 0.5..2: left column 3/4, right 1/2, top row 1/2.
         let mut data = vec![0u8; 5 * 3 * 4];
-        let mut t = Target { data: &mut data, width: 5 };
+        let mut t = Target {
+            data: &mut data,
+            width: 5,
+        };
         let (l, tp, r, b) = (to_dot8(1.25), to_dot8(0.5), to_dot8(3.5), to_dot8(2.0));
         assert_eq!((l, tp, r, b), (320, 128, 896, 512));
         fill_rect_dot8(&mut t, l, tp, r, b, [0, 0, 0, 255]);
         let a = |x: usize, y: usize| data[(y * 5 + x) * 4 + 3];
-        assert_eq!([a(0, 1), a(1, 1), a(2, 1), a(3, 1), a(4, 1)], [0, 192, 255, 128, 0]);
+        assert_eq!(
+            [a(0, 1), a(1, 1), a(2, 1), a(3, 1), a(4, 1)],
+            [0, 192, 255, 128, 0]
+        );
         // top row: coverage 128 times the columns' (SkAlphaMul, truncating)
         assert_eq!([a(1, 0), a(2, 0), a(3, 0)], [96, 128, 64]);
         assert_eq!(a(2, 2), 0, "nothing below the bottom edge");

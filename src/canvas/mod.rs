@@ -15,6 +15,8 @@
 //! - [`clip`]: the clipping region, respected by every painting operation;
 //! - [`dash`]: `setLineDash`, `lineDashOffset`, and stroking with dashes;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
+//! - `legacy_blend`: Skia's legacy blend of a solid colour `source-over` (Chrome's arithmetic,
+//!   which tiny-skia's pipeline does not share) and `fillRect`'s edge coverage;
 //! - [`draw_image`]: `drawImage` of the canvas onto itself;
 //! - `guard`: makes any finite geometry safe for tiny-skia before it draws (huge or
 //!   overflowing coordinates);

@@ -1,12 +1,24 @@
 //! `fillRect`, `clearRect` and `strokeRect`.
 //!
-//! `fillRect` has a fast path: when the rectangle lands on whole pixels (integer coordinates under
-//! an integer translation), the colour is opaque, `globalAlpha` is 1 and the operation is
-//! `source-over` or `copy`, every covered pixel simply becomes the colour (and, for `copy`,
-//! every other pixel becomes transparent), so it is written straight into the pixel buffer. Its
-//! result is bit-identical to the general path (tested in `tests/integration/rects.rs`), and the
-//! two are measured against each other in `benches/fill_rect.rs`. With a clip set the fast path
-//! steps aside; `clearRect` clears only inside the clip, as the spec says.
+//! `fillRect` takes one of three paths:
+//!
+//! - the fast path: when the rectangle lands on whole pixels (integer coordinates under an
+//!   integer translation), the colour is opaque, `globalAlpha` is 1 and the operation is
+//!   `source-over` or `copy`, every covered pixel simply becomes the colour (and, for `copy`,
+//!   every other pixel becomes transparent), written straight into the pixel buffer;
+//! - Skia's own path: a `source-over` fill under a scale/translate transform without a clip
+//!   gets `SkScan::AntiFillRect`'s edge coverage and Skia's legacy blend
+//!   (`legacy_blend.rs`), byte for byte what Chrome draws
+//!   (tests/legacy_blend_node.rs); any other transform fills the rect as a path with the same
+//!   blend, as Skia does;
+//! - the general path (tiny-skia's rasteriser and blend, [`Context::fill_rect_general`]) for
+//!   everything else: other composite operations, a clip.
+//!
+//! On whole opaque rects (and with `copy`) the fast path is bit-identical to the general path;
+//! translucent or fractional `source-over` rects differ from it by a few levels, where
+//! tiny-skia rounds and Skia truncates (tests/integration/rects.rs). The paths are measured
+//! against each other in `benches/fill_rect.rs`. `clearRect` clears only inside the clip, as
+//! the spec says.
 
 use super::composite::Shape;
 use super::{finite, guard, legacy_blend, CompositeOp, Context};
