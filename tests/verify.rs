@@ -42,9 +42,10 @@ fn every_ported_dweet_verifies() {
 #[test]
 fn a_wrong_port_fails_and_bad_input_is_refused() {
     // A threshold no real port reaches on a frame that differs at all: vortex is exact, so use
-    // photon's pixel pass (46 dB, see the README) against 60 dB.
+    // photon's pixel pass (80.5 dB at frame 1, largest difference 1, see the README) against
+    // 95 dB.
     let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
-        .args(["verify", "photon", "--frames", "1", "--min-psnr", "60"])
+        .args(["verify", "photon", "--frames", "1", "--min-psnr", "95"])
         .output()
         .unwrap();
     assert_eq!(

@@ -172,9 +172,12 @@ impl Context {
 
     /// [`paint_shape`](Self::paint_shape) for path fills and strokes: a `source-over` draw
     /// without a clip takes Skia's legacy blend ([`legacy_blend`]) over tiny-skia's coverage
-    /// (a mask for a fill, an opaque layer's alpha for a stroke, so thin strokes keep
-    /// tiny-skia's hairlines), as Chrome blends solid colours. Anything else goes to
-    /// `paint_shape`. Text keeps `paint_shape`: Skia blends glyph masks with other arithmetic.
+    /// (a mask of the fill, or of the stroke's outline filled non-zero, as tiny-skia and Skia
+    /// fill a wide stroke), as Chrome blends solid colours. Anything else goes to
+    /// `paint_shape`, and so do hairlines (strokes at most a pixel wide on the device): they
+    /// are blended a segment at a time, so where a path's segments cross they add up, which
+    /// one coverage mask cannot express. Text keeps `paint_shape`: Skia blends glyph masks
+    /// with other arithmetic.
     pub(crate) fn paint_shape_solid(
         &mut self,
         path: &Path,
@@ -182,7 +185,9 @@ impl Context {
         color: Color,
         transform: Transform,
     ) {
-        if self.state.composite != CompositeOp::SourceOver || self.state.clip.is_some() {
+        let hairline = matches!(shape, Shape::Stroke(s) if is_hairline(s, transform));
+        if self.state.composite != CompositeOp::SourceOver || self.state.clip.is_some() || hairline
+        {
             return self.paint_shape(path, shape, color, transform);
         }
         let src = legacy_blend::paint_color(color, self.state.global_alpha);
@@ -212,24 +217,21 @@ impl Context {
                 legacy_blend::blend_coverage(&mut data[base..base + lw_us * 4], src, row_cov);
             }
         };
+        let Some(mut mask) = Mask::new(lw, lh) else {
+            return;
+        };
         match shape {
-            Shape::Fill(rule) => {
-                let Some(mut mask) = Mask::new(lw, lh) else {
-                    return;
-                };
-                mask.fill_path(path, rule, true, ts);
-                blend_rows(pixmap.data_mut(), &mut mask.data().chunks(lw_us));
-            }
+            Shape::Fill(rule) => mask.fill_path(path, rule, true, ts),
             Shape::Stroke(stroke) => {
-                let Some(mut layer) = Pixmap::new(lw, lh) else {
+                // As tiny-skia's `stroke_path` does for a stroke wider than a hairline.
+                let res = tiny_skia::PathStroker::compute_resolution_scale(&transform);
+                let Some(outline) = path.stroke(stroke, res) else {
                     return;
                 };
-                paint.set_color(tiny_skia::Color::WHITE);
-                layer.stroke_path(path, &paint, stroke, ts, None);
-                let alpha: Vec<u8> = layer.data().chunks_exact(4).map(|p| p[3]).collect();
-                blend_rows(pixmap.data_mut(), &mut alpha.chunks(lw_us));
+                mask.fill_path(&outline, SkFillRule::Winding, true, ts);
             }
         }
+        blend_rows(pixmap.data_mut(), &mut mask.data().chunks(lw_us));
     }
 
     /// [`composite_paint`](Self::composite_paint) (in `clip.rs`) without the clipping region:
@@ -297,6 +299,23 @@ impl Context {
         );
         clear_outside(pixmap, (x0, y0, x1, y1));
     }
+}
+
+/// True when tiny-skia draws `stroke` under `ts` as a hairline (its `treat_as_hairline` for an
+/// anti-aliased paint): a zero width, or a width that maps to at most a pixel both ways.
+fn is_hairline(stroke: &Stroke, ts: Transform) -> bool {
+    if stroke.width == 0.0 {
+        return true;
+    }
+    // tiny-skia's `fast_len`: the longer side plus half the shorter.
+    let fast_len = |x: f32, y: f32| {
+        let (a, b) = (x.abs(), y.abs());
+        a.max(b) + a.min(b) * 0.5
+    };
+    let w = stroke.width;
+    let len0 = fast_len(ts.sx * w, ts.ky * w);
+    let len1 = fast_len(ts.kx * w, ts.sy * w);
+    len0 <= 1.0 && len1 <= 1.0
 }
 
 /// Extra pixels around a shape's bounds: anti-aliasing reaches one pixel past the geometry.
