@@ -10,8 +10,12 @@
 //! there, and the rest of the canvas is cleared. The four non-separable modes (`hue`,
 //! `saturation`, `color`, `luminosity`) also go through a layer, blended by `blend.rs`
 //! because tiny-skia gets their clipping wrong.
+//!
+//! A solid-colour `source-over` path fill or stroke without a clip
+//! (`Context::paint_shape_solid`) takes tiny-skia's coverage but Skia's legacy blend
+//! (`legacy_blend.rs`), as Chrome's software canvas blends solid colours.
 
-use super::{blend, guard, Context};
+use super::{blend, guard, legacy_blend, Context};
 use crate::color::Color;
 use tiny_skia::{
     BlendMode, FillRule as SkFillRule, Mask, Path, Pixmap, PixmapPaint, Stroke, Transform,
@@ -166,6 +170,73 @@ impl Context {
         self.composite_paint(path, shape, paint, transform);
     }
 
+    /// [`paint_shape`](Self::paint_shape) for path fills and strokes: a `source-over` draw
+    /// without a clip, a shadow or a filter takes Skia's legacy blend ([`legacy_blend`]) over tiny-skia's coverage
+    /// (a mask of the fill, or of the stroke's outline filled non-zero, as tiny-skia and Skia
+    /// fill a wide stroke), as Chrome blends solid colours. Anything else goes to
+    /// `paint_shape`, and so do hairlines (strokes at most a pixel wide on the device): they
+    /// are blended a segment at a time, so where a path's segments cross they add up, which
+    /// one coverage mask cannot express. Text keeps `paint_shape`: Skia blends glyph masks
+    /// with other arithmetic.
+    pub(crate) fn paint_shape_solid(
+        &mut self,
+        path: &Path,
+        shape: Shape<'_>,
+        color: Color,
+        transform: Transform,
+    ) {
+        let hairline = matches!(shape, Shape::Stroke(s) if is_hairline(s, transform));
+        if self.state.composite != CompositeOp::SourceOver
+            || self.state.clip.is_some()
+            || hairline
+            || self.effects_active()
+        {
+            return self.paint_shape(path, shape, color, transform);
+        }
+        let src = legacy_blend::paint_color(color, self.state.global_alpha);
+        let Some(pixmap) = self.pixmap.as_mut() else {
+            return;
+        };
+        let (w, h) = (pixmap.width(), pixmap.height());
+        let mut paint = tiny_skia::Paint::default();
+        paint.anti_alias = true;
+        let Some(safe) = guard::make_safe(path, &shape, transform, &mut paint, w, h) else {
+            return;
+        };
+        if src[3] == 0 {
+            return;
+        }
+        let (path, shape, transform) = (safe.path(), safe.shape(&shape), safe.transform());
+        let Some((x0, y0, x1, y1)) = device_bounds(path, &shape, transform, w, h) else {
+            return;
+        };
+        let (lw, lh) = (x1 - x0, y1 - y0);
+        let ts = transform.post_translate(-(x0 as f32), -(y0 as f32));
+        let stride = w as usize * 4;
+        let (x0, y0, lw_us) = (x0 as usize, y0 as usize, lw as usize);
+        let blend_rows = |data: &mut [u8], cov: &mut dyn Iterator<Item = &[u8]>| {
+            for (j, row_cov) in cov.enumerate() {
+                let base = (y0 + j) * stride + x0 * 4;
+                legacy_blend::blend_coverage(&mut data[base..base + lw_us * 4], src, row_cov);
+            }
+        };
+        let Some(mut mask) = Mask::new(lw, lh) else {
+            return;
+        };
+        match shape {
+            Shape::Fill(rule) => mask.fill_path(path, rule, true, ts),
+            Shape::Stroke(stroke) => {
+                // As tiny-skia's `stroke_path` does for a stroke wider than a hairline.
+                let res = tiny_skia::PathStroker::compute_resolution_scale(&transform);
+                let Some(outline) = path.stroke(stroke, res) else {
+                    return;
+                };
+                mask.fill_path(&outline, SkFillRule::Winding, true, ts);
+            }
+        }
+        blend_rows(pixmap.data_mut(), &mut mask.data().chunks(lw_us));
+    }
+
     /// [`composite_paint`](Self::composite_paint) (in `clip.rs`) without the clipping region:
     /// paints `path` with a ready-made tiny-skia paint under the current composite operation;
     /// `mask` (the clip, for the operations blended directly) limits the coverage. A visible
@@ -248,6 +319,23 @@ impl Context {
         );
         clear_outside(pixmap, (x0, y0, x1, y1));
     }
+}
+
+/// True when tiny-skia draws `stroke` under `ts` as a hairline (its `treat_as_hairline` for an
+/// anti-aliased paint): a zero width, or a width that maps to at most a pixel both ways.
+fn is_hairline(stroke: &Stroke, ts: Transform) -> bool {
+    if stroke.width == 0.0 {
+        return true;
+    }
+    // tiny-skia's `fast_len`: the longer side plus half the shorter.
+    let fast_len = |x: f32, y: f32| {
+        let (a, b) = (x.abs(), y.abs());
+        a.max(b) + a.min(b) * 0.5
+    };
+    let w = stroke.width;
+    let len0 = fast_len(ts.sx * w, ts.ky * w);
+    let len1 = fast_len(ts.kx * w, ts.sy * w);
+    len0 <= 1.0 && len1 <= 1.0
 }
 
 /// Extra pixels around a shape's bounds: anti-aliasing reaches one pixel past the geometry.

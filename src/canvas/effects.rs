@@ -406,4 +406,42 @@ mod tests {
             }
         }
     }
+
+    /// Unclipped shapes that would take Skia's legacy blend (a translucent or fractional
+    /// `fillRect`, a path fill, a wide stroke) still cast their shadow and take the filter.
+    #[test]
+    fn shapes_off_the_fast_paths_keep_their_shadow_and_filter() {
+        let draws: [(&str, fn(&mut Context)); 4] = [
+            ("translucent rect", |x| {
+                x.set_fill_style("rgba(0,255,0,0.5)");
+                x.fill_rect(10.0, 10.0, 20.0, 20.0);
+            }),
+            ("fractional rect", |x| x.fill_rect(10.5, 10.25, 20.0, 20.0)),
+            ("rotated rect", |x| {
+                x.translate(20.0, 20.0);
+                x.rotate(0.1);
+                x.fill_rect(-10.0, -10.0, 20.0, 20.0);
+            }),
+            ("disc", |x| {
+                x.arc(20.0, 20.0, 10.0, 0.0, 7.0, false);
+                x.fill();
+            }),
+        ];
+        for (what, draw) in draws {
+            let mut x = Context::with_size(100, 40);
+            x.set_shadow_color("#f00");
+            x.set_shadow_offset_x(50.0);
+            x.set_fill_style("#0f0");
+            draw(&mut x);
+            let p = rgba(&x, 70, 20);
+            assert!(p[0] > 100 && p[3] > 100, "{what}: its shadow at x 70 {p:?}");
+            assert!(rgba(&x, 20, 20)[1] > 100, "{what}: the shape is drawn");
+            let mut x = Context::with_size(100, 40);
+            x.set_filter("invert(1)");
+            x.set_fill_style("#0f0");
+            draw(&mut x);
+            let p = rgba(&x, 20, 20);
+            assert!(p[0] > 100 && p[2] > 100, "{what}: inverted, magenta {p:?}");
+        }
+    }
 }

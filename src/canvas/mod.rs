@@ -15,6 +15,8 @@
 //! - [`clip`]: the clipping region, respected by every painting operation;
 //! - [`dash`]: `setLineDash`, `lineDashOffset`, and stroking with dashes;
 //! - [`composite`]: painting a shape with the current paint and composite operation;
+//! - `legacy_blend`: Skia's legacy blend of a solid colour `source-over` (Chrome's arithmetic,
+//!   which tiny-skia's pipeline does not share) and `fillRect`'s edge coverage;
 //! - [`draw_image`]: `drawImage` of the canvas onto itself;
 //! - [`shadow`], [`filter`], [`effects`], [`blur`]: `shadow*` and `filter`, drawing a shape
 //!   through a layer that is blurred, filtered and composited;
@@ -43,6 +45,7 @@ pub mod font;
 pub mod glyphs;
 mod guard;
 pub mod image;
+pub(crate) mod legacy_blend;
 pub mod path;
 pub mod path2d;
 pub mod rect;
