@@ -17,6 +17,10 @@ use crate::settings::Settings;
 use anyhow::{Context as _, Result};
 use serde::Serialize;
 
+/// How long one JavaScript frame may take under `dweet verify` (the site's own limit is 4.1 s;
+/// verification checks frames rather than pacing them, so it allows far more).
+pub const VERIFY_FRAME_LIMIT: std::time::Duration = std::time::Duration::from_secs(300);
+
 /// What to verify.
 #[derive(Debug, Clone)]
 pub struct VerifyConfig {
@@ -169,7 +173,13 @@ pub fn verify(cfg: &VerifyConfig) -> Result<VerifyReport> {
         let d = (entry.build)(&cfg.settings).with_context(|| format!("building {}", cfg.name))?;
         Port::Any(Runner::new(d))
     };
-    let mut js = JsDweet::new(entry.js, JsOptions::default())
+    // No site frame limit here: verification compares frames, it does not pace them, and an
+    // interpreted photon frame on a busy machine may take longer than the site's 4.1 s.
+    let opts = JsOptions {
+        frame_limit: VERIFY_FRAME_LIMIT,
+        ..JsOptions::default()
+    };
+    let mut js = JsDweet::new(entry.js, opts)
         .with_context(|| format!("starting the engine for {}", cfg.name))?;
     let mut x = crate::Context::new();
     let mut checks = Vec::new();
