@@ -62,6 +62,13 @@ impl Drop for TempDir {
     }
 }
 
+/// Holds the window tests to one at a time: they may share one X server (`.ci/run`'s :99), whose
+/// keyboard focus and pointer are global, so two at once would take each other's keys and clicks.
+fn one_window_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner()) // a failed test must not fail the next
+}
+
 /// An X server to talk to: its `DISPLAY` name, and the Xvfb if this test started it.
 struct XServer {
     display: String,
@@ -520,6 +527,7 @@ fn check_bars(screen: &Screen, (x, y, w, h): (usize, usize, u32, u32), n: u64) {
 
 #[test]
 fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
+    let _one_at_a_time = one_window_at_a_time();
     let Some(x) = x_server() else { return };
     let dir = TempDir::new("window-test");
     let live = Live::start(&x, &dir.0, &["run", "default", "--paused"]);
@@ -649,6 +657,7 @@ fn a_real_window_shows_the_frame_saves_it_survives_resizes_and_quits() {
 #[cfg(feature = "js")]
 #[test]
 fn mouse_events_reach_a_javascript_dweets_handlers() {
+    let _one_at_a_time = one_window_at_a_time();
     let Some(x) = x_server() else { return };
     let dir = TempDir::new("window-mouse");
     let code = "c.onmousemove=e=>{X=e.offsetX;Y=e.clientY};onclick=e=>{K=e.button+1};\
