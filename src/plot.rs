@@ -109,6 +109,8 @@ impl Plot {
                     .configure_mesh()
                     .x_desc(&self.x_label)
                     .y_desc(&self.y_label)
+                    .x_label_formatter(&|v: &f64| tick_label(*v))
+                    .y_label_formatter(&|v: &f64| tick_label(*v))
                     .label_style(("sans-serif", 15))
                     .axis_desc_style(("sans-serif", 17))
                     .draw()
@@ -153,9 +155,36 @@ impl Plot {
     }
 }
 
+/// An axis tick's label: at most four significant digits and no binary noise, so a log axis's
+/// 0.30000000000000004 reads 0.3.
+pub fn tick_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(0.1 + 0.2), "0.3");
+        assert_eq!(tick_label(0.02), "0.02");
+        assert_eq!(tick_label(1.0), "1");
+        assert_eq!(tick_label(0.012345), "0.01235");
+        assert_eq!(tick_label(2500.0), "2500");
+        assert_eq!(tick_label(123456.0), "123456");
+        assert_eq!(tick_label(-0.5), "-0.5");
+        assert_eq!(tick_label(0.0), "0");
+    }
 
     #[test]
     fn writes_a_labelled_png() {
