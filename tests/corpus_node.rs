@@ -7,44 +7,16 @@
 //! `tests/skia/run.sh` or `tests/corpus/run.sh`). Without them the test is skipped with a printed
 //! reason, unless `DWEET_REQUIRE_NODE=1`, where it fails instead.
 
+#[path = "support/node.rs"]
+mod node;
+
 use std::path::Path;
 use std::process::Command;
-
-/// Why the self-test cannot run here, or None when node and the packages are present.
-fn missing(root: &Path) -> Option<String> {
-    let probe = Command::new("node")
-        .args([
-            "-e",
-            "process.exit(require('vm').constants?.DONT_CONTEXTIFY ? 0 : 3)",
-        ])
-        .output();
-    match probe {
-        Err(e) => return Some(format!("node is not installed ({e})")),
-        Ok(o) if o.status.code() == Some(3) => {
-            return Some("node lacks vm.constants.DONT_CONTEXTIFY (20.18+ or 22.8+ needed)".into())
-        }
-        Ok(o) if !o.status.success() => return Some(format!("node -e failed: {}", o.status)),
-        Ok(_) => {}
-    }
-    let modules = root.join("tests/skia/node_modules");
-    for pkg in ["@napi-rs/canvas", "pngjs"] {
-        if !modules.join(pkg).is_dir() {
-            return Some(format!(
-                "{pkg} is not installed in {} (run tests/corpus/run.sh or tests/skia/run.sh)",
-                modules.display()
-            ));
-        }
-    }
-    None
-}
 
 #[test]
 fn node_corpus_harness_selftest() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let required = std::env::var("DWEET_REQUIRE_NODE").is_ok_and(|v| v == "1");
-    if let Some(why) = missing(root) {
-        assert!(!required, "DWEET_REQUIRE_NODE=1 but {why}");
-        eprintln!("skipping the Node corpus self-test: {why}");
+    if !node::ready(root, "the Node corpus self-test") {
         return;
     }
     let out = Command::new("node")

@@ -4,6 +4,9 @@
 //! for the cases in tests/skia/cases/effects-*.js.
 #![cfg(feature = "js")]
 
+#[path = "support/node.rs"]
+mod node;
+
 use dweet::js::{JsDweet, JsOptions};
 use dweet::{Context, Dweet};
 use std::path::Path;
@@ -109,34 +112,6 @@ fn filtered_drawing_matches_the_port() {
     assert_eq!((q.red(), q.alpha()), (255, 255));
 }
 
-/// Why the Node comparison cannot run here (tests/corpus_node.rs's probe), or None.
-fn node_missing(root: &Path) -> Option<String> {
-    let probe = Command::new("node")
-        .args([
-            "-e",
-            "process.exit(require('vm').constants?.DONT_CONTEXTIFY ? 0 : 3)",
-        ])
-        .output();
-    match probe {
-        Err(e) => return Some(format!("node is not installed ({e})")),
-        Ok(o) if o.status.code() == Some(3) => {
-            return Some("node lacks vm.constants.DONT_CONTEXTIFY (20.18+ or 22.8+ needed)".into())
-        }
-        Ok(o) if !o.status.success() => return Some(format!("node -e failed: {}", o.status)),
-        Ok(_) => {}
-    }
-    let modules = root.join("tests/skia/node_modules");
-    for pkg in ["@napi-rs/canvas", "pngjs"] {
-        if !modules.join(pkg).is_dir() {
-            return Some(format!(
-                "{pkg} is not installed in {} (run tests/skia/run.sh)",
-                modules.display()
-            ));
-        }
-    }
-    None
-}
-
 /// Runs `node SCRIPT ARGS` in `root`; panics with its output when it fails.
 fn node(root: &Path, script: &str, args: &[&str]) {
     let out = Command::new("node")
@@ -198,10 +173,7 @@ fn psnrs(json: &Path) -> Vec<(u64, f64)> {
 #[test]
 fn shadows_and_filters_match_skia() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let required = std::env::var("DWEET_REQUIRE_NODE").is_ok_and(|v| v == "1");
-    if let Some(why) = node_missing(root) {
-        assert!(!required, "DWEET_REQUIRE_NODE=1 but {why}");
-        eprintln!("skipping the Skia comparison of shadows and filters: {why}");
+    if !node::ready(root, "the Skia comparison of shadows and filters") {
         return;
     }
     let dir = root.join("tests/skia/cases");

@@ -15,36 +15,17 @@
 //! them the test is skipped with a printed reason, unless `DWEET_REQUIRE_NODE=1`, where it
 //! fails instead.
 
+#[path = "support/node.rs"]
+mod node;
+
 use dweet::Context;
 use std::path::Path;
 use std::process::Command;
 
-/// Why the cases cannot be generated here, or None when node and the packages are present.
-fn missing(root: &Path) -> Option<String> {
-    match Command::new("node").arg("--version").output() {
-        Err(e) => return Some(format!("node is not installed ({e})")),
-        Ok(o) if !o.status.success() => {
-            return Some(format!("node --version failed: {}", o.status))
-        }
-        Ok(_) => {}
-    }
-    let pkg = root.join("tests/skia/node_modules/@napi-rs/canvas");
-    if !pkg.is_dir() {
-        return Some(format!(
-            "@napi-rs/canvas is not installed in {} (run tests/skia/run.sh)",
-            pkg.display()
-        ));
-    }
-    None
-}
-
 /// The cases, or None when the test must be skipped.
 fn cases(n: usize, seed: u32, kinds: &str) -> Option<Vec<serde_json::Value>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let required = std::env::var("DWEET_REQUIRE_NODE").is_ok_and(|v| v == "1");
-    if let Some(why) = missing(root) {
-        assert!(!required, "DWEET_REQUIRE_NODE=1 but {why}");
-        eprintln!("skipping the Skia blend cases: {why}");
+    if !node::ready(root, "the Skia blend cases") {
         return None;
     }
     let out = Command::new("node")
