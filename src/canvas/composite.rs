@@ -17,9 +17,7 @@
 
 use super::{blend, guard, legacy_blend, Context};
 use crate::color::Color;
-use tiny_skia::{
-    BlendMode, FillRule as SkFillRule, Mask, Path, Pixmap, PixmapPaint, Stroke, Transform,
-};
+use tiny_skia::{BlendMode, FillRule as SkFillRule, Mask, Path, Pixmap, Stroke, Transform};
 
 /// `globalCompositeOperation`: the 26 operations of the Compositing and Blending spec.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -301,23 +299,7 @@ impl Context {
         };
         let ts = transform.post_translate(-(x0 as f32), -(y0 as f32));
         draw(&mut layer, path, &shape, &paint, ts, None);
-        if non_separable {
-            blend::blend_layer(pixmap, &layer, x0, y0, op);
-            return;
-        }
-        let pp = PixmapPaint {
-            blend_mode: op.blend_mode(),
-            ..PixmapPaint::default()
-        };
-        pixmap.draw_pixmap(
-            x0 as i32,
-            y0 as i32,
-            layer.as_ref(),
-            &pp,
-            Transform::identity(),
-            None,
-        );
-        clear_outside(pixmap, (x0, y0, x1, y1));
+        self.composite_layer(&layer, x0, y0, None); // effects.rs: blend, clear outside
     }
 }
 
