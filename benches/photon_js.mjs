@@ -3,7 +3,7 @@
 // --frames N` traces. Prints JSON: the median, mean and total ms per u(t) call.
 //
 // Usage: node benches/photon_js.mjs [FRAMES=30]
-// The globals are the site's as far as this dweet uses them (as in tests/photon/map_check.mjs):
+// The globals are the site's as far as this dweet uses them (as in tests/harness/photon/map_check.mjs):
 // c.width (a setter that truncates and clears), c.style, x.fillRect (records v into a typed
 // array, so the call and its argument are kept), S = Math.sin. `u` is the dweet function.
 import fs from 'fs';

@@ -4,7 +4,7 @@
 //! beside it the port, call for call with the same arguments in the same order. The JS is
 //! 135 characters.
 
-use crate::{color::js_number_to_string as js, registry::Entry, Context, S};
+use crate::{jsnum::js_number_to_string as js, registry::Entry, Context, S};
 
 /// The dweet as it runs on dwitter.net.
 pub const JS: &str = "c.width|=0;with(x){for(i=20;i--;)rect(0,i*60,2e3,S(t+i)*30);fillStyle=`hsl(${t*60},80%,50%)`;fill();strokeStyle='rgb(0,0,40)';stroke()}";

@@ -4,7 +4,7 @@
 //! beside it the port, call for call with the same arguments in the same order. The JS is
 //! 139 characters.
 
-use crate::{color::js_number_to_string as js, registry::Entry, Context, C, S};
+use crate::{jsnum::js_number_to_string as js, registry::Entry, Context, C, S};
 
 /// The dweet as it runs on dwitter.net.
 pub const JS: &str = "c.width|=0;with(x){for(i=40;i--;fill())beginPath(fillStyle=`hsla(${i*9},90%,60%,.5)`),ellipse(960+S(t+i)*800,540+C(i*i)*400,i*3,i*2,t,0,7)}";

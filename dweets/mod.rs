@@ -1,7 +1,7 @@
 //! The dweets the runtime carries, one file each, each with its JavaScript beside its Rust port.
 //!
 //! `default` is dwitter's sample; the others are the project's own, which together use every
-//! feature of the 2D context (see `tests/integration/dweets.rs` for which uses what).
+//! feature of the 2D context (see `tests/canvas/dweets.rs` for which uses what).
 
 use crate::registry::Entry;
 

@@ -25,8 +25,8 @@
 //! ```
 //!
 //! The port is [`crate::photon`]: the `dweet` model is this code operation by operation (f64,
-//! ToInt32 for `~`, `|` and `>>`, libm's `sin` for `S`, the same scene and order), checked
-//! against this very file run in Node (`tests/photon_js.rs`); `cube` and `ideal` are cleaner
+//! ToInt32 for `~`, `|` and `>>`, V8's `Math.sin` bit for bit for `S`, the same scene and order), checked
+//! against this very file run in Node (`tests/photon/js.rs`); `cube` and `ideal` are cleaner
 //! models beside it.
 
 use crate::registry::Entry;

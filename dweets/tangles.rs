@@ -1,4 +1,4 @@
-//! `tangles`: a real dweet from the site, ported as the README's "port a dweet" guide does it:
+//! `tangles`: a real dweet from the site, ported as the guide (docs/porting.md) does it:
 //! dwitter.net/d/21637 by erin, 4000 squares on a knot of sines, cosines and tangents, their size
 //! falling with the cube of their depth.
 

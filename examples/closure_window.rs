@@ -31,8 +31,13 @@ fn main() -> std::process::ExitCode {
         settings: Settings::new(),
         frames,
         paused: false,
+        screenshot_dir: std::path::PathBuf::from("."),
     };
-    match run_dweet(Box::new(orbit), &opts) {
+    match run_dweet(Box::new(orbit), &opts, |e| {
+        if let Some(line) = e.stderr_line() {
+            eprintln!("{line}");
+        }
+    }) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("closure_window: {e:#}");

@@ -21,7 +21,7 @@ fn main() -> anyhow::Result<()> {
         }
     };
     let mut runner = Runner::new(Box::new(spiral));
-    let paths = capture::capture(&mut runner, "spiral", &[60], "out".as_ref(), false, |_| {})?;
+    let paths = capture(&mut runner, "spiral", &[60], "out".as_ref(), false, |_| {})?;
     for p in paths {
         println!("{}", p.display());
     }

@@ -48,7 +48,7 @@ fn main() -> anyhow::Result<()> {
         );
     }
     let key = RefKey::new(ModelKind::Dweet, 1, 8320, ref_photons)?;
-    let r = reference::load_or_build(key, &reference::cache_dir(), 0)?;
+    let r = reference::load_or_build(key, &reference::cache_dir(), 0, |_, _| {})?;
     let image_frames = frames * 10 / 3;
     println!(
         "\nImage after {image_frames} calls from t0, against a dweet reference of {} photons (its noise {:.4}):\n",

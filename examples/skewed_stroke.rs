@@ -1,5 +1,5 @@
 //! Times `stroke()` of the fuzzer's slow input, reduced: an arc under a huge skew on a 64x48
-//! canvas (README "Limits and edge cases"). Before the guard capped the stroker's resolution
+//! canvas (docs/limits.md). Before the guard capped the stroker's resolution
 //! scale, tiny-skia's stroker chased a tolerance finer than f32 and emitted millions of
 //! segments. Run: `cargo run --profile test --example skewed_stroke`.
 

@@ -1,5 +1,5 @@
-//! Runs the canvas text cases of `tests/skia/text/cases.json` on the Rust [`Context`], for the
-//! Skia comparison (`tests/skia/text.mjs` runs the same calls in `@napi-rs/canvas`).
+//! Runs the canvas text cases of `tests/harness/skia/text/cases.json` on the Rust [`Context`], for the
+//! Skia comparison (`tests/harness/skia/text.mjs` runs the same calls in `@napi-rs/canvas`).
 //!
 //! `cargo run --example text_calls -- CASES.json OUTDIR` writes `OUTDIR/NAME.png` (the raw
 //! bitmap, straight RGBA) per case and prints, as JSON, every `measure` call's metrics.
@@ -72,7 +72,7 @@ fn main() -> Result<()> {
             let c = c.as_array().context("a call is a list")?;
             call(&mut x, c, &mut measures).with_context(|| format!("case {name}"))?;
         }
-        let png = dweet::capture::frame_png(&x, true)?;
+        let png = dweet::frame_png(&x, true)?;
         std::fs::write(format!("{out}/{name}.png"), png)?;
         report.push(json!({ "name": name, "measures": measures }));
     }

@@ -32,7 +32,7 @@ pub fn frame_of(n: u64) -> u64 {
 
 /// JavaScript's `t*60|0`: the frame number a dweet recovers from `t`.
 pub fn frame_from_t(t: f64) -> i32 {
-    crate::color::to_int32(t * FPS)
+    crate::jsnum::to_int32(t * FPS)
 }
 
 /// A frame counter that hands out `(n, t)` pairs in order, as the site's runner does.
@@ -104,7 +104,7 @@ mod tests {
     fn without_the_epsilon_about_1_6_percent_disagree() {
         // The reason the site keeps its precedence bug: plain (n/60)*60|0 loses frames.
         let bad = (0..100_000u64)
-            .filter(|&n| crate::color::to_int32((n as f64 / 60.0) * 60.0) as u64 != n)
+            .filter(|&n| crate::jsnum::to_int32((n as f64 / 60.0) * 60.0) as u64 != n)
             .count();
         assert_eq!(bad, 1632);
     }

@@ -17,35 +17,58 @@
 //! let frame = dweet::display::render_site_frame(r.context());
 //! assert_eq!(frame.width(), 1920);
 //! ```
+//!
+//! The public API is the list of `pub use` items below, plus a few namespaces for the larger
+//! parts: [`display`] (how the page shows a canvas), [`clock`] (the site's `t`), [`metrics`]
+//! (image differences), [`jsmath`] (the browsers' `Math`), [`registry`] and [`dweets`] (the
+//! dweets this crate carries), [`photon`] (the photon renderer), and behind features [`js`]
+//! (dweets' JavaScript), [`verify`] (JavaScript against a port) and [`window`] (the live host).
+//! The library never prints: long runs report [`Event`]s to a callback.
 #![warn(missing_docs, missing_debug_implementations)]
 
-pub mod canvas;
-pub mod capture;
-pub mod cli;
+mod atomic_write;
+mod canvas;
+mod capture;
 pub mod clock;
-pub mod color;
+mod color;
 pub mod display;
-pub mod dweet;
+mod event;
+mod frames;
 #[cfg(feature = "js")]
 pub mod js;
 pub mod jsmath;
+mod jsnum;
 pub mod metrics;
 pub mod photon;
-pub mod plot;
-pub mod progress;
+mod program;
 pub mod registry;
-pub mod runner;
-pub mod settings;
+mod runner;
+mod settings;
 #[cfg(feature = "js")]
 pub mod verify;
 #[cfg(feature = "window")]
 pub mod window;
 
+/// The dweets this crate carries, one file each under `dweets/` beside the JavaScript it ports
+/// (mounted from there: the folder sits at the top of the package, as the project's layout has
+/// it, so this is the crate's one `#[path]`).
 #[path = "../dweets/mod.rs"]
 pub mod dweets;
 
-pub use canvas::Context;
-pub use color::{Color, RColor, R};
-pub use dweet::{Dweet, PointerEvent, PointerKind, C, S, T};
-pub use runner::Runner;
+pub use atomic_write::write_atomic;
+pub use canvas::state::Matrix;
+pub use canvas::{
+    CanvasFilter, CanvasStyle, CompositeOp, Context, DrawState, FillRule, Filter, ImageData,
+    LineCap, LineJoin, Paint, Path2D, Shadow, TextAlign, TextBaseline, TextMetrics, DEFAULT_HEIGHT,
+    DEFAULT_WIDTH, MAX_AREA, MAX_SIDE,
+};
+pub use capture::{capture, frame_file_name, frame_png};
+pub use color::{hsl_to_rgb, parse_css_color, Alpha, Color, RColor, R};
+pub use event::Event;
+pub use frames::{parse_frames, MAX_FRAME};
+pub use jsnum::{js_number_to_string, to_int32, to_uint32};
+pub use program::{Dweet, PointerEvent, PointerKind, C, S, T};
+pub use runner::{
+    call_guarded, form_of, ErrorLog, FrameReport, Runner, FRAME_LIMIT, MAX_FORMS, TIMED_OUT,
+};
 pub use settings::Settings;

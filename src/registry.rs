@@ -2,7 +2,7 @@
 //!
 //! Each entry is defined in its own file under `dweets/`, beside the JavaScript it ports.
 
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use crate::settings::Settings;
 use anyhow::{bail, Result};
 

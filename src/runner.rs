@@ -11,7 +11,7 @@
 
 use crate::canvas::Context;
 use crate::clock::Clock;
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Once;
@@ -19,6 +19,9 @@ use std::time::{Duration, Instant};
 
 /// dwitter's frame time limit.
 pub const FRAME_LIMIT: Duration = Duration::from_millis(4100);
+
+/// The site's message when a call runs past [`FRAME_LIMIT`] and the dweet is paused.
+pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
 
 thread_local! {
     static IN_DWEET: Cell<bool> = const { Cell::new(false) };
@@ -309,7 +312,7 @@ impl Runner {
     }
 
     /// Passes a mouse event to the dweet, which may draw on the canvas (window only).
-    pub fn pointer(&mut self, event: &crate::dweet::PointerEvent) {
+    pub fn pointer(&mut self, event: &crate::program::PointerEvent) {
         let (dweet, x) = (&mut self.dweet, &mut self.x);
         if let Err(e) = call_guarded(|| dweet.pointer(event, x)) {
             self.errors.record(&e);

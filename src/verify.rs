@@ -8,7 +8,7 @@
 //! engine's seeded one; a port that uses randomness cannot match it pixel for pixel, and says
 //! so in its file.
 
-use crate::capture::parse_frames;
+use crate::frames::parse_frames;
 use crate::js::{JsDweet, JsOptions};
 use crate::metrics::diff_bytes;
 use crate::registry;
@@ -37,7 +37,7 @@ pub struct VerifyConfig {
 /// The default frames: the first, a second in, and a few later.
 pub const DEFAULT_FRAMES: &str = "0,1,30,60,120";
 
-/// The default threshold: where the Skia comparison puts "the same image" (tests/skia).
+/// The default threshold: where the Skia comparison puts "the same image" (tests/harness/skia).
 pub const DEFAULT_MIN_PSNR: f64 = 40.0;
 
 /// One compared frame.
@@ -145,7 +145,7 @@ impl Port {
             }
             Port::Photon(d, x) => {
                 x.set_frame(crate::clock::frame_of(n));
-                crate::dweet::Dweet::frame(d.as_mut(), crate::clock::t_of(n), x);
+                crate::program::Dweet::frame(d.as_mut(), crate::clock::t_of(n), x);
             }
         }
     }
@@ -190,7 +190,7 @@ pub fn verify(cfg: &VerifyConfig) -> Result<VerifyReport> {
         port.step(n);
         x.set_frame(crate::clock::frame_of(n));
         let res = crate::runner::call_guarded(|| {
-            crate::dweet::Dweet::frame(&mut js, crate::clock::t_of(n), &mut x)
+            crate::program::Dweet::frame(&mut js, crate::clock::t_of(n), &mut x)
         });
         if cfg.frames.binary_search(&n).is_err() {
             continue;

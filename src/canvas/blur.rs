@@ -172,6 +172,7 @@ fn transpose(data: &[u8], w: usize, h: usize, ch: usize) -> Vec<u8> {
 
 /// A true Gaussian blur of a plane of `f64` values, for measuring the approximation:
 /// a sampled kernel out to 6 sigma, in x then y, no rounding.
+#[cfg(test)]
 pub fn gaussian_reference(data: &[f64], w: usize, h: usize, sigma: f64) -> Vec<f64> {
     let r = (6.0 * sigma).ceil() as i64;
     let wts: Vec<f64> = (-r..=r)

@@ -12,7 +12,7 @@
 //! browser, rather than being ignored.
 
 use super::Context;
-use crate::color::to_int32;
+use crate::jsnum::to_int32;
 
 /// `ImageData`: a width, a height and straight RGBA bytes, row-major.
 #[derive(Debug, Clone, PartialEq, Eq)]

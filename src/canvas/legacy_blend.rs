@@ -4,7 +4,7 @@
 //! For a solid colour drawn `source-over` on a premultiplied N32 canvas, Skia does not use its
 //! raster pipeline (which tiny-skia ports): `SkBlitter::UseLegacyBlitter` picks the old
 //! integer blitters. Their arithmetic, measured against Node + `@napi-rs/canvas`
-//! (tests/legacy_blend_node.rs, byte for byte):
+//! (tests/canvas/legacy_blend_node.rs, byte for byte):
 //!
 //! - the paint colour: `a = round(round(alpha * 255) * globalAlpha)` and each channel
 //!   premultiplied with [`mul_div_255_round`] ([`paint_color`]);

@@ -30,31 +30,31 @@
 //! Every method that takes numbers ignores the call when one of them is NaN or infinite, as the
 //! HTML canvas specification says; none of them panics.
 
-pub mod arc;
+pub(crate) mod arc;
 mod blend;
-pub mod blur;
-pub mod clip;
-pub mod composite;
-pub mod curves;
-pub mod dash;
-pub mod draw_image;
-pub mod effects;
-pub mod faces;
-pub mod filter;
-pub mod font;
-pub mod glyphs;
+pub(crate) mod blur;
+pub(crate) mod clip;
+pub(crate) mod composite;
+pub(crate) mod curves;
+pub(crate) mod dash;
+pub(crate) mod draw_image;
+pub(crate) mod effects;
+pub(crate) mod faces;
+pub(crate) mod filter;
+pub(crate) mod font;
+pub(crate) mod glyphs;
 mod guard;
-pub mod image;
+pub(crate) mod image;
 pub(crate) mod legacy_blend;
-pub mod path;
-pub mod path2d;
-pub mod rect;
-pub mod shadow;
+pub(crate) mod path;
+pub(crate) mod path2d;
+pub(crate) mod rect;
+pub(crate) mod shadow;
 mod shadow_rect;
-pub mod state;
-pub mod style;
-pub mod svg_path;
-pub mod text;
+pub(crate) mod state;
+pub(crate) mod style;
+pub(crate) mod svg_path;
+pub(crate) mod text;
 
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
@@ -236,7 +236,7 @@ impl Context {
 
 /// The HTML `unsigned long` reflection of a canvas dimension.
 fn idl_dimension(v: f64, default: u32) -> u32 {
-    let u = crate::color::to_uint32(v);
+    let u = crate::jsnum::to_uint32(v);
     if u > i32::MAX as u32 {
         default
     } else {

@@ -9,14 +9,14 @@
 //! - Skia's own path: a `source-over` fill under a scale/translate transform without a clip,
 //!   shadow or filter gets `SkScan::AntiFillRect`'s edge coverage and Skia's legacy blend
 //!   (`legacy_blend.rs`), byte for byte what Chrome draws
-//!   (tests/legacy_blend_node.rs); any other transform fills the rect as a path with the same
+//!   (tests/canvas/legacy_blend_node.rs); any other transform fills the rect as a path with the same
 //!   blend, as Skia does;
 //! - the general path (tiny-skia's rasteriser and blend, [`Context::fill_rect_general`]) for
 //!   everything else: other composite operations, a clip.
 //!
 //! On whole opaque rects (and with `copy`) the fast path is bit-identical to the general path;
 //! translucent or fractional `source-over` rects differ from it by a few levels, where
-//! tiny-skia rounds and Skia truncates (tests/integration/rects.rs). The paths are measured
+//! tiny-skia rounds and Skia truncates (tests/canvas/rects.rs). The paths are measured
 //! against each other in `benches/fill_rect.rs`. `clearRect` clears only inside the clip, as
 //! the spec says.
 

@@ -1,8 +1,10 @@
-//! The clap definitions of every subcommand and flag. Each flag's first doc paragraph is its
+//! The clap definitions of the subcommands and the flags they share (each command with flags of
+//! its own defines them beside its code: `bench.rs`, `brdf.rs`, `converge.rs`, `corpus.rs`,
+//! `verify.rs`). Each flag's first doc paragraph is its
 //! `-h` text; `--help` shows the rest.
 
-use crate::settings::Settings;
 use clap::{Args as ClapArgs, Parser, Subcommand};
+use dweet::Settings;
 use std::path::PathBuf;
 
 /// A Dwitter runtime: run dweets in a window, or capture their frames headless.
@@ -127,7 +129,7 @@ impl DweetFlags {
 #[derive(Debug, Clone, ClapArgs)]
 pub struct RunArgs {
     /// The dweet to run (see `dweet list`).
-    #[arg(default_value = crate::registry::DEFAULT_DWEET, conflicts_with_all = ["js", "code"])]
+    #[arg(default_value = dweet::registry::DEFAULT_DWEET, conflicts_with_all = ["js", "code"])]
     pub name: String,
     /// Quit after this many shown frames.
     #[arg(long, value_name = "N")]
@@ -239,7 +241,7 @@ mod tests {
         let Some(Command::Run(r)) = a.command else {
             panic!("run expected")
         };
-        assert_eq!(r.name, crate::registry::DEFAULT_DWEET);
+        assert_eq!(r.name, dweet::registry::DEFAULT_DWEET);
         assert!(r.paused);
         assert_eq!(r.frames, Some(3));
         assert_eq!(r.dweet.settings().get_str("model"), Some("cube"));

@@ -1,10 +1,10 @@
-//! `dweet bench photon`: the photon dweet's speed on this machine (see [`crate::photon::bench`]).
+//! `dweet bench photon`: the photon dweet's speed on this machine (see [`dweet::photon::bench`]).
 //! Prints a short table, or `--json` with every figure and sample.
 
-use crate::photon::bench::{self, BenchConfig, BenchResult};
-use crate::photon::models::ModelKind;
 use anyhow::{bail, Context as _, Result};
 use clap::Args as ClapArgs;
+use dweet::photon::bench::{self, BenchConfig, BenchResult};
+use dweet::photon::models::ModelKind;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -70,7 +70,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
 
 /// The table `dweet bench photon` prints.
 pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()> {
-    use crate::photon::si;
+    use dweet::photon::si;
     writeln!(
         out,
         "model {}  kernel {}  threads {}  scale {}  medians of {} repeats  ({})",

@@ -1,11 +1,11 @@
 //! `dweet brdf`: fires photons at one flat surface and reports what the model does with them
-//! (see [`crate::photon::brdf`]). Prints a table, or `--json`, and with `--plot` draws the
+//! (see [`dweet::photon::brdf`]). Prints a table, or `--json`, and with `--plot` draws the
 //! reflected distribution against Lambert's cosine law.
 
-use crate::photon::brdf::{self, BrdfConfig, BrdfResult};
-use crate::photon::models::ModelKind;
 use anyhow::{Context as _, Result};
 use clap::Args as ClapArgs;
+use dweet::photon::brdf::{self, BrdfConfig, BrdfResult};
+use dweet::photon::models::ModelKind;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

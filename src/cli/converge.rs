@@ -1,13 +1,13 @@
-//! `dweet converge photon`: error against run time (see [`crate::photon::converge`]). Builds or
+//! `dweet converge photon`: error against run time (see [`dweet::photon::converge`]). Builds or
 //! loads the cached reference, runs the dweet headless, and prints a table (or `--json`), with
 //! `--csv` and a log-log `--plot` of the error against seconds.
 
-use crate::photon::converge::{self, ConvergeConfig, Report, Row};
-use crate::photon::models::ModelKind;
-use crate::photon::reference::{self, RefKey, Reference};
-use crate::plot::{Plot, Scale, Series};
+use crate::cli::plot::{Plot, Scale, Series};
 use anyhow::{bail, Context as _, Result};
 use clap::Args as ClapArgs;
+use dweet::photon::converge::{self, ConvergeConfig, Report, Row};
+use dweet::photon::models::ModelKind;
+use dweet::photon::reference::{self, RefKey, Reference};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -30,7 +30,7 @@ pub struct ConvergeArgs {
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
     /// Photons per u(t) call (the dweet's own is 8320, one per pixel).
-    #[arg(long, value_name = "N", default_value_t = crate::photon::DEFAULT_PHOTONS)]
+    #[arg(long, value_name = "N", default_value_t = dweet::photon::DEFAULT_PHOTONS)]
     pub photons: u64,
     /// Scene scale in cells per unit.
     #[arg(long, value_name = "K", default_value_t = 1)]
@@ -71,7 +71,7 @@ impl ConvergeArgs {
     /// The run's settings and the reference's key, checked.
     pub fn config(&self) -> Result<(ConvergeConfig, RefKey)> {
         if self.name != "photon" {
-            crate::registry::find(&self.name)?;
+            dweet::registry::find(&self.name)?;
             bail!(
                 "dweet {:?} has no error to measure: only photon does",
                 self.name
@@ -83,10 +83,10 @@ impl ConvergeArgs {
                 self.seconds
             );
         }
-        if !(1..=crate::photon::MAX_PHOTONS).contains(&self.photons) {
+        if !(1..=dweet::photon::MAX_PHOTONS).contains(&self.photons) {
             bail!(
                 "--photons must be 1 to {} per call, not {}",
-                crate::photon::MAX_PHOTONS,
+                dweet::photon::MAX_PHOTONS,
                 self.photons
             );
         }
@@ -110,8 +110,8 @@ impl ConvergeArgs {
             seed: self.seed,
         };
         // Check the scale (and the rest) the way the dweet does.
-        crate::photon::Config::from_settings(
-            &crate::Settings::new()
+        dweet::photon::Config::from_settings(
+            &dweet::Settings::new()
                 .with("scale", self.scale)
                 .with("photons", self.photons),
         )?;
@@ -125,7 +125,16 @@ pub fn run(a: ConvergeArgs) -> Result<ExitCode> {
     let (cfg, key) = a.config()?;
     let dir = a.cache_dir.clone().unwrap_or_else(reference::cache_dir);
     let started = std::time::Instant::now();
-    let r = reference::load_or_build(key, &dir, cfg.threads)?;
+    let mut bar = crate::cli::progress::Progress::new(
+        2 * key.calls_per_half(),
+        &format!(
+            "building the {} reference ({} photons)",
+            key.model,
+            dweet::photon::si(key.photons as f64)
+        ),
+    );
+    let r = reference::load_or_build(key, &dir, cfg.threads, |done, _| bar.set(done))?;
+    bar.finish();
     let ref_secs = started.elapsed().as_secs_f64();
     let mut out = std::io::stdout().lock();
     if !a.json {
@@ -233,7 +242,7 @@ pub fn write_summary(out: &mut impl Write, rep: &Report) -> std::io::Result<()> 
     writeln!(
         out,
         "{} photons per second over the run",
-        crate::photon::si(rep.photons_per_second)
+        dweet::photon::si(rep.photons_per_second)
     )?;
     if let Some(last) = rep.rows.last() {
         writeln!(

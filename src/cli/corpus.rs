@@ -1,5 +1,5 @@
 //! `dweet corpus`: runs every dweet of a corpus file headless and reports how many run
-//! cleanly, throw, or touch a missing API (see [`crate::js::corpus`]); with `--node`, how many
+//! cleanly, throw, or touch a missing API (see [`dweet::js::corpus`]); with `--node`, how many
 //! end as they do in Node with a Skia canvas, and the time per frame on both sides.
 
 use anyhow::Result;

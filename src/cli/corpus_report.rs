@@ -2,9 +2,9 @@
 //! frame, and the comparison with Node's results.
 
 use super::CorpusArgs;
-use crate::js::corpus::{self, Outcome, Status};
-use crate::js::JsOptions;
 use anyhow::{Context as _, Result};
+use dweet::js::corpus::{self, Outcome, Status};
+use dweet::js::JsOptions;
 use serde::Deserialize;
 use std::collections::{BTreeMap, HashMap};
 use std::io::Write;
@@ -80,7 +80,7 @@ pub(super) fn run(a: CorpusArgs) -> Result<ExitCode> {
     };
     let started = Instant::now();
     let done = AtomicU64::new(0);
-    let bar = Mutex::new(crate::progress::Progress::new(
+    let bar = Mutex::new(crate::cli::progress::Progress::new(
         entries.len() as u64,
         "corpus",
     ));
@@ -113,7 +113,7 @@ pub(super) fn run(a: CorpusArgs) -> Result<ExitCode> {
     let mut errors: BTreeMap<String, usize> = BTreeMap::new();
     for o in outcomes.iter().filter(|o| o.status == Status::Error) {
         let e = o.error.clone().unwrap_or_default();
-        *errors.entry(crate::runner::form_of(&e)).or_default() += 1;
+        *errors.entry(dweet::form_of(&e)).or_default() += 1;
     }
     let mut errors: Vec<(String, usize)> = errors.into_iter().collect();
     errors.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(&y.0)));

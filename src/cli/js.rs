@@ -58,15 +58,15 @@ pub fn source(f: &JsFlags) -> Result<Option<Source>> {
 
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(feature = "js")]
-pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
+pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
     let Some(src) = source(f)? else {
         return Ok(None);
     };
-    let opts = crate::js::JsOptions {
+    let opts = dweet::js::JsOptions {
         seed: f.seed.unwrap_or(0),
         ..Default::default()
     };
-    let d = crate::js::JsDweet::new(&src.code, opts)?;
+    let d = dweet::js::JsDweet::new(&src.code, opts)?;
     Ok(Some((
         src.name.clone(),
         Box::new(Reporting {
@@ -80,7 +80,7 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
 
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(not(feature = "js"))]
-pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
+pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
     if f.given() {
         anyhow::bail!("this build cannot run JavaScript (built without the `js` feature); rebuild with `cargo build --features js`");
     }
@@ -88,12 +88,12 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
 }
 
 /// A JavaScript dweet that prints its errors to stderr, each kind once and then at 10, 100, ...
-/// repeats ([`crate::runner::ErrorLog`]).
+/// repeats ([`dweet::ErrorLog`]).
 #[cfg(feature = "js")]
 struct Reporting {
     name: String,
-    inner: crate::js::JsDweet,
-    log: crate::runner::ErrorLog,
+    inner: dweet::js::JsDweet,
+    log: dweet::ErrorLog,
     n: u64,
 }
 
@@ -107,8 +107,8 @@ impl std::fmt::Debug for Reporting {
 }
 
 #[cfg(feature = "js")]
-impl crate::Dweet for Reporting {
-    fn frame(&mut self, t: f64, x: &mut crate::Context) {
+impl dweet::Dweet for Reporting {
+    fn frame(&mut self, t: f64, x: &mut dweet::Context) {
         let paused = self.inner.timed_out();
         self.inner.frame(t, x);
         if let (Some(e), false) = (self.inner.last_error(), paused) {
@@ -123,7 +123,7 @@ impl crate::Dweet for Reporting {
         self.inner.status()
     }
 
-    fn pointer(&mut self, ev: &crate::PointerEvent, x: &mut crate::Context) {
+    fn pointer(&mut self, ev: &dweet::PointerEvent, x: &mut dweet::Context) {
         self.inner.pointer(ev, x);
     }
 }

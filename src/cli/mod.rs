@@ -10,12 +10,15 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod plot;
+pub mod progress;
+pub mod show;
 pub mod verify;
 
-use crate::registry;
 use anyhow::{Context as _, Result};
 use args::{Args, CaptureArgs, Command, ListArgs, RunArgs};
 use clap::Parser;
+use dweet::registry;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -78,7 +81,7 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 }
 
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
-    let frames = crate::capture::parse_frames(&a.frames).context("--frames")?;
+    let frames = dweet::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
         Some(js) => js,
         None => {
@@ -87,35 +90,48 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
             (name, dweet)
         }
     };
-    let mut runner = crate::Runner::new(dweet);
-    let mut out = std::io::stdout().lock();
-    let mut print_err = None;
-    crate::capture::capture(&mut runner, &name, &frames, &a.out, a.raw, |p| {
-        if let Err(e) = writeln!(out, "{}", p.display()) {
-            print_err.get_or_insert(e);
-        }
-    })?;
-    if let Some(e) = print_err {
-        return Err(e.into());
-    }
+    let mut runner = dweet::Runner::new(dweet);
+    let mut shower = show::Shower::new(format!("capturing {name}"));
+    let r = dweet::capture(&mut runner, &name, &frames, &a.out, a.raw, |e| {
+        shower.show(e)
+    });
+    shower.finish()?;
+    r?;
     Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(feature = "window")]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
-    let mut opts = crate::window::WindowOptions {
+    let mut opts = dweet::window::WindowOptions {
         name: a.name.clone(),
         settings: a.dweet.settings(),
         frames: a.frames,
         paused: a.paused,
+        screenshot_dir: std::env::current_dir()
+            .context("finding the working directory for screenshots")?,
     };
-    if let Some((name, dweet)) = js::build(&a.js)? {
-        opts.name = name;
-        crate::window::run_dweet(dweet, &opts)?;
-        return Ok(ExitCode::SUCCESS);
+    let mut shower = show::Shower::new("");
+    let on_event = move |e| shower.show(e);
+    let r = match js::build(&a.js)? {
+        Some((name, dweet)) => {
+            opts.name = name;
+            dweet::window::run_dweet(dweet, &opts, on_event)
+        }
+        None => dweet::window::run(opts.clone(), on_event),
+    };
+    match r {
+        Err(e) if e.downcast_ref::<dweet::window::NoDisplay>().is_some() => {
+            let what = if a.js.given() {
+                "--js FILE"
+            } else {
+                opts.name.as_str()
+            };
+            Err(anyhow::anyhow!(
+                "{e}. Capture frames headless instead: dweet capture {what} --frames 0,60 --out out"
+            ))
+        }
+        r => r.map(|()| ExitCode::SUCCESS),
     }
-    crate::window::run(opts)?;
-    Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(not(feature = "window"))]
@@ -128,4 +144,85 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
         "this build has no window (built without the `window` feature); capture frames headless instead: dweet capture {} --frames 0,60 --out out",
         a.name
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::args::Args;
+    use clap::Parser;
+
+    const README: &str = include_str!("../../README.md");
+
+    /// The rows of the README table under `heading`: each row's first cell, without its
+    /// backticks.
+    fn first_cells(heading: &str) -> Vec<String> {
+        let start = README
+            .find(heading)
+            .unwrap_or_else(|| panic!("README has no {heading:?}"));
+        README[start..]
+            .lines()
+            .skip(1)
+            .skip_while(|l| !l.starts_with('|'))
+            .take_while(|l| l.starts_with('|'))
+            .skip(2) // the header and the |---| line
+            .map(|l| {
+                let cell = l.trim_start_matches('|').split(" | ").next().unwrap_or("");
+                cell.trim().trim_matches('`').to_string()
+            })
+            .collect()
+    }
+
+    /// Splits a command as a shell would for the README's commands: words, and '...' quoted.
+    fn words(cmd: &str) -> Vec<String> {
+        let (mut out, mut word, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+        for ch in cmd.chars() {
+            match ch {
+                '\'' => {
+                    quoted = !quoted;
+                    any = true;
+                }
+                ' ' if !quoted => {
+                    if any {
+                        out.push(std::mem::take(&mut word));
+                        any = false;
+                    }
+                }
+                _ => {
+                    word.push(ch);
+                    any = true;
+                }
+            }
+        }
+        if any {
+            out.push(word);
+        }
+        out
+    }
+
+    #[test]
+    fn readme_commands_parse() {
+        let cmds = first_cells("## Commands");
+        assert!(cmds.len() >= 10, "the commands table: {cmds:?}");
+        for cmd in cmds {
+            let argv = words(&cmd);
+            assert_eq!(argv[0], "dweet", "{cmd}");
+            if let Err(e) = Args::try_parse_from(&argv) {
+                panic!("README command `{cmd}` does not parse: {e}");
+            }
+        }
+        // And a wrong one would be caught.
+        assert!(Args::try_parse_from(words("dweet capture default --framez 0")).is_err());
+    }
+
+    #[test]
+    fn readme_lists_the_registry_s_dweets() {
+        let mut listed = first_cells("## The dweets");
+        let mut names: Vec<String> = dweet::registry::all()
+            .iter()
+            .map(|e| e.name.to_string())
+            .collect();
+        listed.sort();
+        names.sort();
+        assert_eq!(listed, names, "README's dweets table against the registry");
+    }
 }

@@ -1,5 +1,5 @@
 //! `dweet verify NAME`: the dweet's JavaScript (kept in its file under `dweets/`) in the engine
-//! against its Rust port, frame by frame (see [`crate::verify`]).
+//! against its Rust port, frame by frame (see [`dweet::verify`]).
 
 use anyhow::Result;
 use clap::Args as ClapArgs;
@@ -30,7 +30,7 @@ pub fn run(_a: VerifyArgs) -> Result<ExitCode> {
 /// Runs `dweet verify`: prints the table (or JSON) and exits 1 if a frame fails.
 #[cfg(feature = "js")]
 pub fn run(a: VerifyArgs) -> Result<ExitCode> {
-    use crate::verify::{format_report, frames, verify, VerifyConfig};
+    use dweet::verify::{format_report, frames, verify, VerifyConfig};
     if !(a.min_psnr.is_finite() && a.min_psnr > 0.0) {
         anyhow::bail!(
             "--min-psnr must be a positive number of dB, not {}",
@@ -41,7 +41,7 @@ pub fn run(a: VerifyArgs) -> Result<ExitCode> {
         name: a.name.clone(),
         frames: frames(a.frames.as_deref())?,
         min_psnr: a.min_psnr,
-        settings: crate::settings::Settings::new(),
+        settings: dweet::Settings::new(),
     };
     let r = verify(&cfg)?;
     if a.json {

@@ -1,7 +1,7 @@
 //! Real dweets: their JavaScript run in an embedded QuickJS-NG engine (rquickjs), drawing on
 //! the same [`Context`] as the Rust ports. Behind the cargo feature `js`.
 //!
-//! [`JsDweet`] runs a dweet as dwitter.net's page does (`/work/shared/dwitter-runtime.md`):
+//! [`JsDweet`] runs a dweet as dwitter.net's page does (docs/javascript.md):
 //! - the body is compiled as the site's `newCode(code)` does it (dweet.html, lionleaf/dwitter
 //!   master): `eval("function u(t) {\n"+code+"\n}")`, a direct sloppy eval inside a function,
 //!   whose result becomes the global `u`. So `u` inside the body is that function's local
@@ -20,8 +20,9 @@
 //! - a call longer than [`JsOptions::frame_limit`] (4.1 s, the site's) is interrupted, and the
 //!   dweet is paused for good with the site's message [`TIMED_OUT`]: later frames do not call
 //!   `u`;
-//! - browser APIs this runtime lacks (gradients, text, shadows, `document`, `Image`, ...) are
-//!   stubs that record their name ([`JsDweet::missing_apis`]) and throw a `MissingApiError`.
+//! - browser APIs this runtime lacks (gradients, patterns, `DOMMatrix`, `AudioContext`,
+//!   `document`, `Image`, ...) are stubs that record their name ([`JsDweet::missing_apis`]) and
+//!   throw a `MissingApiError`. Text, shadows, filters, Path2D, clipping and dashes are bound.
 //!
 //! Nothing a dweet does can panic the host: every failure is a [`JsError`].
 
@@ -31,17 +32,15 @@ mod error;
 mod host;
 pub mod native;
 
+pub use crate::runner::TIMED_OUT;
 pub use engine::PRELUDE_JS;
 pub use error::{JsError, JsErrorKind};
 
 use crate::canvas::Context;
-use crate::dweet::{Dweet, PointerEvent, PointerKind};
+use crate::program::{Dweet, PointerEvent, PointerKind};
 use engine::{Engine, Outcome, PointerProps};
 use host::HostRef;
 use std::time::{Duration, Instant};
-
-/// The site's message for a frame over the time limit.
-pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
 
 /// How to run a JavaScript dweet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -281,7 +281,7 @@ pub fn css_of(c: Color) -> String {
             let s = format!("{:.*}", d, c.a as f64 / 255.0);
             let v: f64 = s.parse().unwrap_or(0.0);
             if (v * 255.0).round() as u8 == c.a {
-                alpha = crate::color::js_number_to_string(v);
+                alpha = crate::jsnum::js_number_to_string(v);
                 break;
             }
         }

@@ -9,14 +9,14 @@
 //! argument reduction (`__rem_pio2` rounds `x·2/π` differently and special-cases small
 //! multiples of π/2; huge arguments are reduced at lower precision) and the cosine kernel (no
 //! `qx` correction); its `pow` is musl's too. Nor the C library (`f64::sin`, `f64::powf`, what
-//! QuickJS calls): glibc is correctly rounded where fdlibm is not. `tests/jsmath_node.rs`
+//! QuickJS calls): glibc is correctly rounded where fdlibm is not. `tests/js/jsmath_node.rs`
 //! measures it on 150k arguments per function spread over the ranges dweets use: `libm`
 //! differs from Node 20 in the last bit on 1097 `sin`, 1171 `cos`, 1 `tan` and 5044 `pow`
 //! results, glibc on 4053, 4023, 4405 and 11259; this module on none. Dweets that feed a
 //! result back (the photon dweet's PRNG multiplies `sin` by 1e4 and uses it as the next
 //! position; chaotic `C`/`T` feedback loops) amplify one last-bit difference into a different
 //! picture, so the faithful models and the JS engine need V8's exact functions.
-//! (`tests/photon_js.rs` also checks `sin` against Node on every argument the photon dweet
+//! (`tests/photon/js.rs` also checks `sin` against Node on every argument the photon dweet
 //! uses.) `src/js/driver.js` binds these as `Math.sin`, `Math.cos`, `Math.tan`, `Math.pow`;
 //! the engine's `**` operator is still QuickJS's, which calls the C library's `pow` directly
 //! (`OP_pow` in quickjs.c, with no hook rquickjs exposes).

@@ -237,7 +237,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
     for n in 0..cfg.frames as u64 {
         cx.set_frame(n + 1);
         let t0 = Instant::now();
-        crate::dweet::Dweet::frame(&mut fresh, crate::clock::t_of(n), &mut cx);
+        crate::program::Dweet::frame(&mut fresh, crate::clock::t_of(n), &mut cx);
         frame_times.push(t0.elapsed().as_secs_f64() * 1e3);
     }
 

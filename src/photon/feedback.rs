@@ -241,7 +241,7 @@ pub struct ImageRow {
 /// call n at `t0 + t_of(n)`, and judges its image against `r` (a `dweet` reference of 8320
 /// photons per call).
 pub fn image_error(t0: f64, frames: u64, r: &super::reference::Reference) -> ImageRow {
-    use crate::dweet::Dweet;
+    use crate::program::Dweet;
     let mut d = super::PhotonDweet::new(super::Config::default())
         .expect("the default photon dweet always builds");
     let mut x = crate::canvas::Context::new();

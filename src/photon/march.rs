@@ -17,15 +17,8 @@
 
 use super::scene::Vec3;
 
-/// JavaScript's ToInt32 (what `~`, `|` and `>>` do to an operand), fast for in-range values.
-#[inline]
-pub fn to_int32(v: f64) -> i32 {
-    if v.abs() < 2147483648.0 {
-        v as i32 // truncation toward zero; NaN fails the test above and goes the slow way
-    } else {
-        crate::color::to_int32(v)
-    }
-}
+/// JavaScript's ToInt32 (what `~`, `|` and `>>` do to an operand), as the dweet uses it.
+pub use crate::jsnum::to_int32;
 
 /// A map key as the dweet makes it: `[~X,~Y,~Z]`.
 pub type Cell = [i32; 3];
@@ -158,19 +151,7 @@ mod tests {
     }
 
     #[test]
-    fn to_int32_is_js() {
-        for v in [
-            0.5,
-            -0.5,
-            -1.5,
-            1e10,
-            -3e9,
-            f64::NAN,
-            f64::INFINITY,
-            2147483647.9,
-        ] {
-            assert_eq!(to_int32(v), crate::color::to_int32(v), "{v}");
-        }
+    fn cells_are_the_dweets_tilde_keys() {
         assert_eq!(cell_of([0.1, 1.2, 2.3]), [-1, -2, -3]); // the write-up's example
         assert_eq!(cell_of([-0.5, 0.5, -1.5]), [-1, -1, 0]); // 0 merges its neighbours
     }

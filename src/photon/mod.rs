@@ -41,7 +41,7 @@ pub mod scene;
 pub mod tone;
 
 use crate::canvas::Context;
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use crate::settings::Settings;
 use anyhow::{bail, Context as _, Result};
 use camera::CameraTable;

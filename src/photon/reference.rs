@@ -30,7 +30,7 @@ use super::error;
 use super::models::ModelKind;
 use super::{Config, PhotonDweet};
 use crate::canvas::Context;
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use anyhow::{bail, Context as _, Result};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -294,22 +294,21 @@ pub fn load(key: RefKey, dir: &Path) -> Result<Option<Reference>> {
     }))
 }
 
-/// The cached reference for `key`, built (with a progress bar on a terminal) and saved if
-/// the cache has none or a stale one.
-pub fn load_or_build(key: RefKey, dir: &Path, threads: usize) -> Result<Reference> {
+/// The cached reference for `key`, built and saved if the cache has none or a stale one.
+///
+/// While it builds, `on_progress(done, total)` is told how many of the reference's calls are
+/// done (the binary shows it as a progress bar); a cached reference calls it never.
+pub fn load_or_build(
+    key: RefKey,
+    dir: &Path,
+    threads: usize,
+    mut on_progress: impl FnMut(u64, u64),
+) -> Result<Reference> {
     if let Some(r) = load(key, dir)? {
         return Ok(r);
     }
-    let mut bar = crate::progress::Progress::new(
-        2 * key.calls_per_half(),
-        &format!(
-            "building the {} reference ({} photons)",
-            key.model,
-            super::si(key.photons as f64)
-        ),
-    );
-    let mut r = build(key, threads, |done, _| bar.set(done))?;
-    bar.finish();
+    let total = 2 * key.calls_per_half();
+    let mut r = build(key, threads, |done, _| on_progress(done, total))?;
     r.path = Some(save(&r, dir)?);
     Ok(r)
 }

@@ -12,6 +12,7 @@ use super::keys::{action_for, Action};
 use super::pacing::EARLY_SLACK;
 use super::present;
 use super::session::Session;
+use crate::event::Event;
 use anyhow::{anyhow, Result};
 use softbuffer::Surface;
 use std::num::NonZeroU32;
@@ -29,10 +30,20 @@ pub const INITIAL_SIZE: LogicalSize<f64> = LogicalSize::new(960.0, 540.0);
 /// The fastest the title is rewritten while running (it carries `t`, so it changes each frame).
 pub const TITLE_PERIOD: Duration = Duration::from_millis(100);
 
+/// Where the window host sends its [`Event`]s (the `dweet` binary prints them).
+pub struct EventSink(pub Box<dyn FnMut(Event)>);
+
+impl std::fmt::Debug for EventSink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("EventSink")
+    }
+}
+
 /// The live window host: the session, and the window once it exists.
 #[derive(Debug)]
 pub struct App {
     session: Session,
+    sink: EventSink,
     view: Option<View>,
     failure: Option<anyhow::Error>,
     title: String,
@@ -58,10 +69,12 @@ struct View {
 }
 
 impl App {
-    /// A host for `session`; the window opens when the event loop resumes.
-    pub fn new(session: Session) -> Self {
+    /// A host for `session` that sends its events to `sink`; the window opens when the event
+    /// loop resumes.
+    pub fn new(session: Session, sink: EventSink) -> Self {
         App {
             session,
+            sink,
             view: None,
             failure: None,
             title: String::new(),
@@ -73,13 +86,13 @@ impl App {
     }
 
     /// Passes a mouse event to the dweet, at the cursor's place within the shown 16:9 frame.
-    fn pointer(&mut self, kind: crate::dweet::PointerKind, button: u8) {
+    fn pointer(&mut self, kind: crate::program::PointerKind, button: u8) {
         let Some(view) = &self.view else { return };
         let size = view.window.inner_size();
         let Some((fx, fy, _, _)) = crate::display::letterbox(size.width, size.height) else {
             return;
         };
-        let event = crate::dweet::PointerEvent {
+        let event = crate::program::PointerEvent {
             kind,
             x: self.cursor.0 - fx as f64,
             y: self.cursor.1 - fy as f64,
@@ -103,10 +116,10 @@ impl App {
         };
         let kind = if state == ElementState::Pressed {
             self.buttons |= bit;
-            crate::dweet::PointerKind::Down
+            crate::program::PointerKind::Down
         } else {
             self.buttons &= !bit;
-            crate::dweet::PointerKind::Up
+            crate::program::PointerKind::Up
         };
         self.pointer(kind, b);
     }
@@ -180,7 +193,7 @@ impl App {
         let Some(view) = &mut self.view else { return };
         let was_hidden = view.size.is_none();
         if let Err(e) = view.resize(size) {
-            eprintln!("dweet: {e:#}");
+            (self.sink.0)(Event::HostError(format!("{e:#}")));
         }
         if was_hidden && view.size.is_some() {
             self.session.reset_pacing(); // back from a minimise: time away is not owed
@@ -202,6 +215,9 @@ impl App {
             }
         }
         self.session.shown(Instant::now());
+        for e in self.session.take_events() {
+            (self.sink.0)(e);
+        }
         self.update_title(had_keys || done.calls == 0);
         if done.more_queued {
             self.request_redraw();
@@ -287,7 +303,7 @@ impl ApplicationHandler for App {
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             WindowEvent::CursorMoved { position, .. } => {
                 self.cursor = (position.x, position.y);
-                self.pointer(crate::dweet::PointerKind::Move, 0);
+                self.pointer(crate::program::PointerKind::Move, 0);
             }
             WindowEvent::MouseInput { state, button, .. } => self.mouse_input(state, button),
             _ => {}

@@ -20,8 +20,9 @@ pub mod present;
 pub mod session;
 pub mod title;
 
+use crate::event::Event;
 use crate::settings::Settings;
-use anyhow::{anyhow, Context as _, Result};
+use anyhow::{anyhow, Result};
 use winit::event_loop::EventLoop;
 
 /// How to run a dweet in a window.
@@ -35,28 +36,34 @@ pub struct WindowOptions {
     pub frames: Option<u64>,
     /// Start paused, on frame 0 (Right steps, Space resumes). Default: false.
     pub paused: bool,
+    /// Where the S key saves screenshots. The `dweet` binary passes the working directory.
+    pub screenshot_dir: std::path::PathBuf,
 }
 
-/// Runs a registered dweet in a window until it is closed (Esc, Q, the close button, or `frames`).
-pub fn run(opts: WindowOptions) -> Result<()> {
+/// Runs a registered dweet in a window until it is closed (Esc, Q, the close button, or
+/// `frames`). Screenshots, the dweet's error lines and notes go to `on_event`.
+pub fn run(opts: WindowOptions, on_event: impl FnMut(Event) + 'static) -> Result<()> {
     let dweet = crate::registry::build(&opts.name, &opts.settings)?;
-    run_dweet(dweet, &opts)
+    run_dweet(dweet, &opts, on_event)
 }
 
 /// Runs any dweet (a closure, say) in a window; `opts.name` is only its title and screenshot
-/// name, and `opts.settings` is not used.
-pub fn run_dweet(dweet: Box<dyn crate::Dweet>, opts: &WindowOptions) -> Result<()> {
-    let event_loop = open_event_loop(&opts.name)?;
-    let out_dir = std::env::current_dir().context("finding the directory for screenshots")?;
+/// name, and `opts.settings` is not used. Events go to `on_event`.
+pub fn run_dweet(
+    dweet: Box<dyn crate::Dweet>,
+    opts: &WindowOptions,
+    on_event: impl FnMut(Event) + 'static,
+) -> Result<()> {
+    let event_loop = open_event_loop()?;
     let session = session::Session::new(
         &opts.name,
         crate::Runner::new(dweet),
-        out_dir,
+        opts.screenshot_dir.clone(),
         opts.paused,
         opts.frames,
         std::time::Instant::now(),
     );
-    let mut app = app::App::new(session);
+    let mut app = app::App::new(session, app::EventSink(Box::new(on_event)));
     match crate::runner::call_guarded(|| event_loop.run_app(&mut app)) {
         Ok(Ok(())) => {}
         Ok(Err(e)) => return Err(anyhow!("the window's event loop failed: {e}")),
@@ -66,7 +73,7 @@ pub fn run_dweet(dweet: Box<dyn crate::Dweet>, opts: &WindowOptions) -> Result<(
 }
 
 /// Connects to the display, or says there is none and what to run instead.
-fn open_event_loop(name: &str) -> Result<EventLoop<()>> {
+fn open_event_loop() -> Result<EventLoop<()>> {
     let why = match crate::runner::call_guarded(EventLoop::new) {
         Ok(Ok(event_loop)) => return Ok(event_loop),
         Ok(Err(e)) => e.to_string(),
@@ -84,25 +91,41 @@ fn open_event_loop(name: &str) -> Result<EventLoop<()>> {
         let display = std::env::var("DISPLAY").unwrap_or_default();
         title::one_line(&format!("DISPLAY={display}: {what}"))
     };
-    Err(anyhow!("{}", no_display_message(name, &why)))
+    Err(NoDisplay { why }.into())
 }
 
-/// The one-line error for a machine without a display, naming the headless command.
-pub fn no_display_message(name: &str, why: &str) -> String {
-    format!(
-        "no display: cannot open a window ({why}). Capture frames headless instead: \
-         dweet capture {name} --frames 0,60 --out out"
-    )
+/// The error [`run`] and [`run_dweet`] return when there is no display to open a window on.
+///
+/// Its message is one line saying why; the host adds what to do instead (the `dweet` binary
+/// names its headless `capture` command).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NoDisplay {
+    /// Why no window could be opened (`DISPLAY is not set`, or the display's own error).
+    pub why: String,
 }
+
+impl std::fmt::Display for NoDisplay {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "no display: cannot open a window ({})", self.why)
+    }
+}
+
+impl std::error::Error for NoDisplay {}
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn the_no_display_message_is_one_line_naming_capture() {
-        let m = no_display_message("default", "DISPLAY is not set");
-        assert!(!m.contains('\n'));
-        assert!(m.contains("dweet capture default --frames"), "{m}");
+    fn the_no_display_error_is_one_line_and_says_why() {
+        let e = NoDisplay {
+            why: title::one_line("DISPLAY=:9: connection\nrefused"),
+        };
+        let m = e.to_string();
+        assert!(!m.contains('\n'), "{m}");
+        assert!(
+            m.starts_with("no display: cannot open a window (DISPLAY=:9"),
+            "{m}"
+        );
     }
 }

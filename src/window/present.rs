@@ -8,8 +8,9 @@
 //! the `0RGB` buffer: measured in a release build on this project's loaded 2-core machine,
 //! 5.5 ms instead of 40 ms a frame at 1920x1080, the difference between 60 Hz and 25 Hz. It is a named
 //! choice for speed that gives the same pixels (tested: identical on a white background, at
-//! most 1 level apart on a coloured one, from rounding). Scaled frames take the faithful path:
-//! a hand-written bilinear scaler was tried and was no faster than tiny-skia's. They render
+//! most 1 level apart on a coloured one, from rounding). Scaled frames go through the display's
+//! own bilinear scaler ([`crate::display`]'s `scale` pass), which computes tiny-skia's
+//! `draw_pixmap` bit for bit but several times faster. They render
 //! into a frame pixmap the [`Presenter`] keeps between frames
 //! ([`crate::display::render_frame_into`]), instead of allocating (and page-faulting in) a new
 //! one each frame: 8 MB a frame at 1920x1080.

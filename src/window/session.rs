@@ -20,7 +20,8 @@
 use super::keys::Action;
 use super::pacing::{Meter, Pacer, FRAME_PERIOD};
 use super::title::{format_title, TitleInfo};
-use crate::runner::{one_or_power_of_ten, FrameReport, Runner};
+use crate::event::Event;
+use crate::runner::{one_or_power_of_ten, FrameReport, Runner, TIMED_OUT};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -33,9 +34,6 @@ pub const MAX_STEPS_PER_FRAME: usize = 64;
 
 /// The most key actions kept waiting; presses past this are dropped (and said so on stderr).
 pub const MAX_QUEUED: usize = 4096;
-
-/// The site's message when a frame runs past the time limit.
-pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
 
 /// Time kept back from each frame's budget for scaling and presenting the canvas.
 pub const PRESENT_RESERVE: Duration = Duration::from_millis(3);
@@ -58,6 +56,7 @@ pub struct Session {
     frames: Option<u64>,
     in_u: Duration,
     error_lines: u64,
+    events: Vec<Event>,
 }
 
 /// What [`Session::frame`] did.
@@ -96,6 +95,7 @@ impl Session {
             frames,
             in_u: Duration::ZERO,
             error_lines: 0,
+            events: Vec::new(),
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -113,7 +113,10 @@ impl Session {
         if self.queue.len() >= MAX_QUEUED {
             self.dropped_keys += 1;
             if one_or_power_of_ten(self.dropped_keys) {
-                eprintln!("dweet: too many keys queued; {} dropped", self.dropped_keys);
+                self.events.push(Event::Note(format!(
+                    "too many keys queued; {} dropped",
+                    self.dropped_keys
+                )));
             }
             return;
         }
@@ -123,7 +126,7 @@ impl Session {
     /// Passes a mouse event to the dweet (a JavaScript dweet's `c.onmousemove` and friends),
     /// paused or not: on the site, pausing stops `u` but not the page's event handlers.
     /// Handlers may draw on the canvas.
-    pub fn pointer(&mut self, event: &crate::dweet::PointerEvent) {
+    pub fn pointer(&mut self, event: &crate::program::PointerEvent) {
         self.runner.pointer(event);
     }
 
@@ -193,10 +196,10 @@ impl Session {
             }
             Action::Screenshot => {
                 match self.screenshot() {
-                    Ok(path) => println!("{}", path.display()),
+                    Ok(path) => self.events.push(Event::Screenshot(path)),
                     Err(e) => {
                         let msg = format!("screenshot failed: {e:#}");
-                        eprintln!("dweet: {msg}");
+                        self.events.push(Event::HostError(msg.clone()));
                         self.error = Some(msg);
                     }
                 }
@@ -239,7 +242,11 @@ impl Session {
         match &r.error {
             Some(e) => {
                 if let Some(line) = self.runner.errors.record(e) {
-                    eprintln!("dweet: {} frame {}: {line}", self.name, r.n);
+                    self.events.push(Event::DweetError {
+                        name: self.name.clone(),
+                        frame: r.n,
+                        line,
+                    });
                     self.error_lines += 1;
                 }
                 self.error = Some(e.clone());
@@ -247,12 +254,14 @@ impl Session {
             None => self.error = None,
         }
         if r.over_limit {
-            eprintln!(
-                "dweet: {} frame {} took {:.1} s, over dwitter's 4.1 s frame limit: {TIMED_OUT}",
-                self.name,
-                r.n,
-                r.elapsed.as_secs_f64()
-            );
+            self.events.push(Event::DweetError {
+                name: self.name.clone(),
+                frame: r.n,
+                line: format!(
+                    "took {:.1} s, over dwitter's 4.1 s frame limit: {TIMED_OUT}",
+                    r.elapsed.as_secs_f64()
+                ),
+            });
             self.paused = true;
             self.timed_out = true;
         }
@@ -266,7 +275,7 @@ impl Session {
         let path = self
             .out_dir
             .join(crate::capture::frame_file_name(&self.name, n));
-        crate::capture::write_atomic(&path, &png)
+        crate::atomic_write::write_atomic(&path, &png)
             .map_err(|e| e.context(format!("writing {}", path.display())))?;
         Ok(path)
     }
@@ -348,7 +357,12 @@ impl Session {
         })
     }
 
-    /// Lines printed to stderr about panics in `u` (see [`crate::runner::ErrorLog`]).
+    /// The events since the last call (screenshots, error lines, notes), for the host to show.
+    pub fn take_events(&mut self) -> Vec<Event> {
+        std::mem::take(&mut self.events)
+    }
+
+    /// How many error lines the dweet has reported (repeats counted once per report).
     pub fn error_lines(&self) -> u64 {
         self.error_lines
     }

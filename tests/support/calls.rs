@@ -1,5 +1,5 @@
 //! A script of 2D-context calls with arbitrary numbers, for the property test
-//! (`tests/context_props.rs`) and the fuzz target (`tests/fuzz/`): every call a dweet can make,
+//! (`tests/canvas/context_props.rs`) and the fuzz target (`tests/fuzz/`): every call a dweet can make,
 //! with any f64 arguments, NaN and infinities included.
 
 #![allow(dead_code)]
@@ -86,7 +86,7 @@ impl Call {
             Ellipse(a, b, rx, ry, rot, s, e, ccw) => x.ellipse(a, b, rx, ry, rot, s, e, ccw),
             Fill(evenodd) => {
                 if evenodd {
-                    x.fill_with(dweet::canvas::FillRule::EvenOdd)
+                    x.fill_with(dweet::FillRule::EvenOdd)
                 } else {
                     x.fill()
                 }
@@ -102,7 +102,7 @@ impl Call {
             ResetTransform => x.reset_transform(),
             GlobalAlpha(a) => x.set_global_alpha(a),
             Composite(i) => {
-                let ops = dweet::canvas::CompositeOp::ALL;
+                let ops = dweet::CompositeOp::ALL;
                 x.set_global_composite_operation(ops[i as usize % ops.len()].1)
             }
             LineWidth(w) => x.set_line_width(w),

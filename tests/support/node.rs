@@ -1,12 +1,11 @@
 //! The Node side of the tests that compare with real Skia (`@napi-rs/canvas`): whether it can
-//! run here, and the one skip-or-fail rule they share. Included by path
-//! (`#[path = "support/node.rs"] mod node;`) so a test takes only this part of `support`.
+//! run here, and the one skip-or-fail rule they share.
 
 use std::path::Path;
 use std::process::Command;
 
 /// Why the Node comparisons cannot run here (no node, a node without
-/// `vm.constants.DONT_CONTEXTIFY`, or tests/skia's npm packages not installed), or None.
+/// `vm.constants.DONT_CONTEXTIFY`, or tests/harness/skia's npm packages not installed), or None.
 pub fn unavailable(root: &Path) -> Option<String> {
     let probe = Command::new("node")
         .args([
@@ -22,11 +21,11 @@ pub fn unavailable(root: &Path) -> Option<String> {
         Ok(o) if !o.status.success() => return Some(format!("node -e failed: {}", o.status)),
         Ok(_) => {}
     }
-    let modules = root.join("tests/skia/node_modules");
+    let modules = root.join("tests/harness/skia/node_modules");
     for pkg in ["@napi-rs/canvas", "pngjs"] {
         if !modules.join(pkg).is_dir() {
             return Some(format!(
-                "{pkg} is not installed in {} (run tests/corpus/run.sh or tests/skia/run.sh)",
+                "{pkg} is not installed in {} (run tests/harness/corpus/run.sh or tests/harness/skia/run.sh)",
                 modules.display()
             ));
         }

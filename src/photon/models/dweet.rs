@@ -8,7 +8,7 @@
 //! the very geometry it traverses.
 //!
 //! `sin` is [`crate::jsmath::sin`], V8's own fdlibm port, so the values agree with
-//! Node's `Math.sin` bit for bit (checked in `tests/photon_js.rs`); the `libm` crate's sin,
+//! Node's `Math.sin` bit for bit (checked in `tests/photon/js.rs`); the `libm` crate's sin,
 //! of the same lineage, differs in the last bit on about 1% of these arguments, which the
 //! feedback would amplify into different photons from then on. There is no per-photon
 //! seed: the step a photon ends with is the next photon's first step, so this model is traced

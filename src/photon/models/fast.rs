@@ -2,7 +2,7 @@
 //! instead of marched.
 //!
 //! **Why `ideal`.** It is the model whose physics is known (Lambert at one rattle, tested in
-//! `tests/photon_brdf.rs`), so a fast image of it converges to something worth converging to.
+//! `tests/photon/brdf.rs`), so a fast image of it converges to something worth converging to.
 //! Its step-by-step implementation stays the reference.
 //!
 //! **What is the same.** Photon `i` draws exactly the ideal model's random numbers: the same

@@ -2,7 +2,7 @@
 //! uniformly random direction, and a photon leaves the light at a uniformly random fraction of
 //! its first step, so its depth at a landing is uniform (in [0, cos ωi] at incidence ωi).
 //! With one rattle this gives Lambert's cosine law at normal incidence, and the escape
-//! probability min(1, cos ωr / cos ωi) in general (tested in `tests/photon_brdf.rs`).
+//! probability min(1, cos ωr / cos ωi) in general (tested in `tests/photon/brdf.rs`).
 
 use super::{Model, PhotonRng, Stepper};
 use crate::photon::scene::Vec3;
