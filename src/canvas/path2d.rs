@@ -62,7 +62,7 @@ impl Path2D {
         Path2D::from_ops(&super::svg_path::ops(data))
     }
 
-    /// The path of a flat [`op`] list. An unknown code or a truncated list ends the path there.
+    /// The path of a flat `op` list. An unknown code or a truncated list ends the path there.
     pub fn from_ops(ops: &[f64]) -> Path2D {
         let mut p = Path2D::new();
         replay(ops, &mut p.path, &Matrix::IDENTITY);
@@ -233,7 +233,7 @@ fn count(v: f64) -> usize {
 }
 
 impl Context {
-    /// Replays a flat [`op`] list onto the current path under the current transform (the
+    /// Replays a flat `op` list onto the current path under the current transform (the
     /// bindings' way to call the path methods).
     pub fn apply_path_ops(&mut self, ops: &[f64]) {
         replay(ops, &mut self.path, &self.state.transform);

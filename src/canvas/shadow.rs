@@ -75,7 +75,7 @@ impl Shadow {
     /// The blur kernel of a shadow cast by a path (or a rect too small for Skia's nine-patch),
     /// or `None` for a sharp shadow: Skia rasterises the shape's coverage mask and blurs it with
     /// `SkMaskBlurFilter`, three boxes of the SVG window for sigma from sigma 2 on, a sampled
-    /// Gaussian below ([`Kernel::new`]). Measured through `@napi-rs/canvas` on arcs and small
+    /// Gaussian below (`Kernel::new`). Measured through `@napi-rs/canvas` on arcs and small
     /// rects: within a level or two of Skia's pixels.
     pub fn kernel(&self) -> Option<Kernel> {
         Kernel::new(self.sigma())

@@ -1,8 +1,8 @@
 //! `Math.sin`, `Math.cos`, `Math.tan` and `Math.pow` (also `**`) as Node's V8 computes them,
 //! bit for bit: V8's own port of fdlibm (`src/base/ieee754.cc` as Node 20 ships it, V8 11.3:
 //! `sin`, `cos`, `tan`, `__kernel_sin`, `__kernel_cos`, `__kernel_tan`,
-//! `__ieee754_rem_pio2`, `__kernel_rem_pio2`, `pow`) in [`trig`], [`large`] and
-//! [`pow`](mod@pow). NaN and ±∞ arguments give what Node gives (NaN for the trigonometry,
+//! `__ieee754_rem_pio2`, `__kernel_rem_pio2`, `pow`) in `trig`, `large` and
+//! `pow`. NaN and ±∞ arguments give what Node gives (NaN for the trigonometry,
 //! ECMAScript's table for pow); nothing here panics.
 //!
 //! Why not the `libm` crate: it comes from musl, which shares fdlibm's lineage but rewrote the

@@ -10,9 +10,9 @@
 //! - [`camera`]: the pixel → cell table, marched once;
 //! - [`tone`]: count → grey → ink;
 //! - [`brdf`]: the instrument that measures what a flat surface does with photons;
-//! - [`error`], [`reference`], [`converge`]: how good an image is against a cached reference
+//! - [`error`], [`reference`](mod@reference), [`converge`]: how good an image is against a cached reference
 //!   after a given run time, and the cheap estimate the window title shows.
-//! - [`bench`]: the speed measurements of `dweet bench photon`.
+//! - [`bench`](mod@bench): the speed measurements of `dweet bench photon`.
 //!
 //! [`PhotonDweet`] is the [`Dweet`]: each `u(t)` call traces a fixed number of photons
 //! (default [`DEFAULT_PHOTONS`], one per pixel as in the dweet) and redraws every pixel. With

@@ -23,7 +23,7 @@
 //! `p + k·s` once: the positions differ by the f64 rounding of that sum (about `k·2⁻⁵³` of the
 //! coordinate), which moves a landing to the neighbouring step only when the march passes
 //! within about 1e-13 of a face. So the two maps agree cell for cell for nearly every photon
-//! (tested: [`tests`]), and where they differ, `fast` is the one nearer exact arithmetic. The
+//! (tested: `tests`), and where they differ, `fast` is the one nearer exact arithmetic. The
 //! quotients are rounded too, so every landing is checked with the scene's own test: if `p +
 //! k·s` is not solid the flight goes on from there, and if `p + (k-1)·s` is, it lands there.
 //!
