@@ -30,7 +30,7 @@ pub mod corpus;
 mod engine;
 mod error;
 mod host;
-pub mod native;
+pub(crate) mod native;
 
 pub use crate::runner::TIMED_OUT;
 pub use engine::PRELUDE_JS;

@@ -13,12 +13,12 @@
 //! [`run`] returns a one-line error that names the headless command instead. It never panics:
 //! a panic inside the windowing libraries is turned into that error too.
 
-pub mod app;
-pub mod keys;
-pub mod pacing;
-pub mod present;
-pub mod session;
-pub mod title;
+pub(crate) mod app;
+pub(crate) mod keys;
+pub(crate) mod pacing;
+pub(crate) mod present;
+pub(crate) mod session;
+pub(crate) mod title;
 
 use crate::event::Event;
 use crate::settings::Settings;

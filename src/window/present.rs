@@ -98,12 +98,14 @@ impl Presenter {
         }
     }
 
+    #[cfg(test)]
     /// The size of the kept frame pixmap, if there is one.
     pub fn frame_size(&self) -> Option<(u32, u32)> {
         self.frame.as_ref().map(|p| (p.width(), p.height()))
     }
 }
 
+#[cfg(test)]
 /// [`Presenter::draw`] with a fresh presenter: one frame, its pixmap allocated and dropped.
 pub fn draw(x: &Context, buf: &mut [u32], w: u32, h: u32) {
     Presenter::new().draw(x, buf, w, h);

@@ -23,7 +23,7 @@ use super::title::{format_title, TitleInfo};
 use crate::event::Event;
 use crate::runner::{one_or_power_of_ten, FrameReport, Runner, TIMED_OUT};
 use std::collections::VecDeque;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// The most `u` calls per shown frame (`]` doubles up to this).
@@ -326,6 +326,7 @@ impl Session {
         self.paused
     }
 
+    #[cfg(test)]
     /// Calls of `u` per shown frame.
     pub fn speed(&self) -> u32 {
         self.speed
@@ -362,13 +363,15 @@ impl Session {
         std::mem::take(&mut self.events)
     }
 
+    #[cfg(test)]
     /// How many error lines the dweet has reported (repeats counted once per report).
     pub fn error_lines(&self) -> u64 {
         self.error_lines
     }
 
+    #[cfg(test)]
     /// The directory screenshots go to.
-    pub fn out_dir(&self) -> &Path {
+    pub fn out_dir(&self) -> &std::path::Path {
         &self.out_dir
     }
 }
