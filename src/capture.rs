@@ -105,6 +105,10 @@ pub fn capture(
     let mut wanted: Vec<u64> = frames.to_vec();
     wanted.sort_unstable();
     wanted.dedup();
+    // What a killed run (SIGKILL, a power cut) left half-written of these frames.
+    for &n in &wanted {
+        let _ = std::fs::remove_file(partial_of(&out_dir.join(frame_file_name(name, n))));
+    }
     let mut progress = Progress::new(last + 1, &format!("capturing {name}"));
     let mut written = Vec::new();
     let mut errors = Vec::new();
@@ -114,14 +118,22 @@ pub fn capture(
             if let Some(e) = &r.error {
                 errors.push((r.n, e.clone()));
             }
+            if let Some(f) = &r.refused {
+                let more = if f.count > 1 {
+                    format!(" ({} requests refused in this frame)", f.count)
+                } else {
+                    String::new()
+                };
+                errors.push((r.n, format!("{}{more}", f.first)));
+            }
             if r.over_limit {
                 let secs = r.elapsed.as_secs_f64();
-                errors.push((r.n, format!("the call took {secs:.1} s, over dwitter's 4.1 s frame limit (the site would pause the dweet)")));
+                errors.push((r.n, format!("the call took {secs:.1} s, over dwitter's 4.1 s frame limit: the dweet is paused, as the site pauses it (u is no longer called)")));
             }
         });
         for (fe, e) in errors.drain(..) {
             if let Some(line) = runner.errors.record(e.as_str()) {
-                eprintln!("dweet: {name} frame {fe}: {line}");
+                crate::output::err_line(&format!("dweet: {name} frame {fe}: {line}"));
             }
         }
         let png = frame_png(runner.context(), raw).with_context(|| format!("frame {n}"))?;
@@ -135,13 +147,33 @@ pub fn capture(
     Ok(written)
 }
 
+static PARTIALS: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// The temporary files being written right now, for a signal handler to remove before the
+/// process exits.
+pub fn partial_files() -> Vec<PathBuf> {
+    PARTIALS.lock().map(|v| v.clone()).unwrap_or_default()
+}
+
+/// The temporary name [`write_atomic`] writes `path` through: `NAME.png.partial`.
+pub fn partial_of(path: &Path) -> PathBuf {
+    path.with_extension("png.partial")
+}
+
 /// Writes a file through a temporary name and a rename, so a failed write (a full disk) never
-/// leaves a truncated PNG under the real name.
+/// leaves a truncated PNG under the real name. The temporary file is listed in
+/// [`partial_files`] while it exists.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension("png.partial");
+    let tmp = partial_of(path);
+    if let Ok(mut v) = PARTIALS.lock() {
+        v.push(tmp.clone());
+    }
     let r = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
     if r.is_err() {
         let _ = std::fs::remove_file(&tmp);
+    }
+    if let Ok(mut v) = PARTIALS.lock() {
+        v.retain(|p| p != &tmp);
     }
     Ok(r?)
 }

@@ -19,6 +19,7 @@
 //! ```
 #![warn(missing_docs, missing_debug_implementations)]
 
+pub mod budget;
 pub mod canvas;
 pub mod capture;
 pub mod cli;
@@ -30,6 +31,7 @@ pub mod dweet;
 pub mod js;
 pub mod jsmath;
 pub mod metrics;
+pub mod output;
 pub mod photon;
 pub mod plot;
 pub mod progress;

@@ -2,8 +2,8 @@
 //!
 //! As on dwitter.net, an exception (here: a panic) in `u` is caught and reported, and the dweet
 //! is called again on the next frame; the canvas keeps whatever the dweet drew before it failed.
-//! A call over 4.1 s is reported as over dwitter's frame limit (the site would pause the
-//! dweet; headless runs report it and go on, and the window pauses).
+//! A call over 4.1 s is reported as over dwitter's frame limit, and the dweet is paused, as the
+//! site's loop buster pauses it: later steps move the clock without calling it.
 //!
 //! Panic messages are captured by a panic hook installed once, which stays silent for panics
 //! inside a dweet call and defers to the previous hook for any other panic. Repeated messages
@@ -74,8 +74,12 @@ pub struct FrameReport {
     pub elapsed: Duration,
     /// The panic message, if the call panicked.
     pub error: Option<String>,
-    /// True when the call took longer than [`FRAME_LIMIT`].
+    /// True when the call took longer than [`FRAME_LIMIT`]; the dweet is then paused.
     pub over_limit: bool,
+    /// What the canvas's memory budget refused during the call, if it has one.
+    pub refused: Option<crate::budget::Refusal>,
+    /// True when the call was skipped: the dweet is paused after a call over the limit.
+    pub skipped: bool,
 }
 
 /// Counts errors so a dweet that fails every frame does not flood the log.
@@ -111,6 +115,7 @@ struct Form {
 impl ErrorLog {
     /// Records one error; returns what to print, if anything.
     pub fn record(&mut self, msg: &str) -> Option<String> {
+        let msg = &*crate::output::shorten(msg, crate::output::MAX_MESSAGE);
         self.total += 1;
         let key = form_of(msg);
         if let Some(f) = self.forms.get_mut(&key) {
@@ -218,6 +223,7 @@ pub struct Runner {
     /// The errors seen so far.
     pub errors: ErrorLog,
     last_error: Option<String>,
+    timed_out: bool,
 }
 
 impl std::fmt::Debug for Runner {
@@ -238,25 +244,53 @@ impl Runner {
             clock: Clock::new(),
             errors: ErrorLog::default(),
             last_error: None,
+            timed_out: false,
         }
     }
 
-    /// Runs the next call of `u`, catching a panic.
+    /// Charges the canvas's allocations to `budget` (see [`Context::set_budget`]).
+    pub fn set_budget(&mut self, budget: Option<std::sync::Arc<crate::budget::Budget>>) {
+        self.x.set_budget(budget);
+    }
+
+    /// True once a call ran over [`FRAME_LIMIT`]: the dweet is paused, as the site's loop
+    /// buster pauses it, and later steps do not call it (the clock still moves on).
+    pub fn timed_out(&self) -> bool {
+        self.timed_out
+    }
+
+    /// Runs the next call of `u`, catching a panic; after a call over the limit, only moves
+    /// the clock.
     pub fn step(&mut self) -> FrameReport {
         let (n, t) = self.clock.tick();
         self.x.set_frame(crate::clock::frame_of(n));
+        if self.timed_out {
+            return FrameReport {
+                n,
+                t,
+                elapsed: Duration::ZERO,
+                error: None,
+                over_limit: false,
+                refused: None,
+                skipped: true,
+            };
+        }
         let start = Instant::now();
         let (dweet, x) = (&mut self.dweet, &mut self.x);
         let result = call_guarded(|| dweet.frame(t, x));
         let elapsed = start.elapsed();
         let error = result.err();
         self.last_error = error.clone();
+        let over_limit = elapsed > FRAME_LIMIT;
+        self.timed_out |= over_limit;
         FrameReport {
             n,
             t,
             elapsed,
             error,
-            over_limit: elapsed > FRAME_LIMIT,
+            over_limit,
+            refused: self.x.budget().and_then(|b| b.take_refusal()),
+            skipped: false,
         }
     }
 
@@ -280,6 +314,7 @@ impl Runner {
     /// Replaces the dweet (restart with new code) and restarts.
     pub fn replace(&mut self, dweet: Box<dyn Dweet>) {
         self.dweet = dweet;
+        self.timed_out = false;
         self.restart();
     }
 

@@ -87,22 +87,53 @@ impl Kernel {
 
 /// Blurs a plane in place, in x then in y.
 pub fn blur(data: &mut [u8], w: usize, h: usize, ch: usize, k: &Kernel) {
+    blur_until(data, w, h, ch, k, &|| false);
+}
+
+/// As [`blur`], asking `stop` every 64 rows: false (the plane half blurred) when it said stop.
+pub fn blur_until(
+    data: &mut [u8],
+    w: usize,
+    h: usize,
+    ch: usize,
+    k: &Kernel,
+    stop: &dyn Fn() -> bool,
+) -> bool {
     if w == 0 || h == 0 || data.len() != w * h * ch {
-        return;
+        return true;
     }
-    blur_rows(data, w, h, ch, k);
+    if !rows_until(data, w, h, ch, k, stop) {
+        return false;
+    }
     let mut t = transpose(data, w, h, ch);
-    blur_rows(&mut t, h, w, ch, k);
+    if !rows_until(&mut t, h, w, ch, k, stop) {
+        return false;
+    }
     data.copy_from_slice(&transpose(&t, h, w, ch));
+    true
 }
 
 /// Blurs every row of the plane, in x only.
 pub fn blur_rows(data: &mut [u8], w: usize, h: usize, ch: usize, k: &Kernel) {
+    rows_until(data, w, h, ch, k, &|| false);
+}
+
+fn rows_until(
+    data: &mut [u8],
+    w: usize,
+    h: usize,
+    ch: usize,
+    k: &Kernel,
+    stop: &dyn Fn() -> bool,
+) -> bool {
     let reach = k.reach();
     let n = w + 2 * reach;
     let mut a = vec![0u64; n];
     let mut b = vec![0u64; n];
-    for row in data.chunks_exact_mut(w * ch).take(h) {
+    for (y, row) in data.chunks_exact_mut(w * ch).take(h).enumerate() {
+        if y % 64 == 63 && stop() {
+            return false;
+        }
         for c in 0..ch {
             a.fill(0);
             let mut any = false;
@@ -141,6 +172,7 @@ pub fn blur_rows(data: &mut [u8], w: usize, h: usize, ch: usize, k: &Kernel) {
             }
         }
     }
+    true
 }
 
 /// One box pass over a line: `out[i] = sum(src[i-l ..= i+r])`, zero outside the line.

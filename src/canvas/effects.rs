@@ -39,6 +39,16 @@ pub struct Box {
 /// Coordinates are clamped to this, far past any canvas plus any blur reach.
 const FAR: f64 = 1e9;
 
+/// The largest layer a shadow or filter draws on, in pixels: Chrome's largest canvas (2^28).
+/// A filter whose blurs reach farther (`'blur(20px) '.repeat(400)` needs a 50000-pixel-wide
+/// layer) draws nothing.
+pub const MAX_LAYER_PIXELS: u64 = super::MAX_AREA;
+/// Bytes a filter layer costs a pixel at its peak: the layer and the blur's two transposed
+/// copies.
+const FILTER_BYTES: u64 = 12;
+/// Bytes a shadow layer costs a pixel: the shape's layer, its mask and the blur's copies.
+const SHADOW_BYTES: u64 = 8;
+
 impl Box {
     /// The pixels a float box `[l, t, r, b]` touches; `None` for NaN.
     fn around([l, t, r, b]: [f32; 4]) -> Option<Box> {
@@ -214,6 +224,10 @@ impl Context {
                             Some(out) => {
                                 let buf = out.grow(r).intersect(&moved.grow(r));
                                 let buf = buf.expect("out lies within moved grown by r");
+                                let Some(_held) = self.admit_layer(&buf, SHADOW_BYTES, "shadow")
+                                else {
+                                    return;
+                                };
                                 let at = ts.post_translate(
                                     (ox - buf.x0 as f64) as f32,
                                     (oy - buf.y0 as f64) as f32,
@@ -249,10 +263,17 @@ impl Context {
             return;
         };
         let buf = n.grow(rf).intersect(&extent.grow(rf)).expect("n within it");
+        let Some(_held) = self.admit_layer(&buf, FILTER_BYTES, "x.filter") else {
+            return;
+        };
         let Some(mut layer) = self.layer_of(path, &shape, &paint, ts, &buf) else {
             return;
         };
-        self.state.filter.clone().apply(&mut layer);
+        let filter = self.state.filter.clone();
+        if !filter.apply_until(&mut layer, &|| self.past_deadline()) {
+            self.stopped_at_deadline(&format!("x.filter = {:?}", crate::output::shorten(filter.as_str(), 80)));
+            return;
+        }
         if shadow.is_some() {
             let moved = buf.shift(shift.0, shift.1);
             if let Some(out) = moved.grow(rs).intersect(&canvas) {
@@ -286,6 +307,25 @@ impl Context {
         if let Some(part) = crop.and_then(|r| layer.clone_rect(r)) {
             self.composite_layer(&part, vis.x0 as u32, vis.y0 as u32, clip);
         }
+    }
+
+    /// Admits a layer over `buf` costing `per_px` bytes a pixel, or records the refusal: a
+    /// layer past [`MAX_LAYER_PIXELS`] or over the memory budget draws nothing.
+    fn admit_layer(&self, buf: &Box, per_px: u64, what: &str) -> Option<crate::budget::Charge> {
+        let px = buf.width() as u64 * buf.height() as u64;
+        let (w, h) = (buf.width(), buf.height());
+        if px > MAX_LAYER_PIXELS {
+            if let Some(b) = self.budget() {
+                b.refuse(|| {
+                    format!(
+                        "a {what} layer of {w}x{h} pixels is past the largest layer \
+                         ({MAX_LAYER_PIXELS} pixels, a canvas's); nothing drawn"
+                    )
+                });
+            }
+            return None;
+        }
+        self.admit(px * per_px, || format!("a {what} layer of {w}x{h} pixels"))
     }
 
     /// The shape drawn alone (source-over on transparent) on a layer covering `buf`; `ts` maps

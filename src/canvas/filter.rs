@@ -96,12 +96,23 @@ impl CanvasFilter {
 
     /// Runs a premultiplied layer through the functions, in place.
     pub fn apply(&self, layer: &mut Pixmap) {
+        self.apply_until(layer, &|| false);
+    }
+
+    /// As [`apply`](Self::apply), checking `stop` before each function: false when it said
+    /// stop (a chain of hundreds of blurs on a large layer, past the frame's deadline).
+    pub fn apply_until(&self, layer: &mut Pixmap, stop: &dyn Fn() -> bool) -> bool {
         let (w, h) = (layer.width() as usize, layer.height() as usize);
         for op in &self.ops {
+            if stop() {
+                return false;
+            }
             match op {
                 FilterOp::Blur(r) => {
                     if let Some(k) = Kernel::new(*r) {
-                        super::blur::blur(layer.data_mut(), w, h, 4, &k);
+                        if !super::blur::blur_until(layer.data_mut(), w, h, 4, &k, stop) {
+                            return false;
+                        }
                     }
                 }
                 FilterOp::Opacity(a) => {
@@ -113,6 +124,7 @@ impl CanvasFilter {
                 FilterOp::Color(f) => color_pass(layer, f),
             }
         }
+        true
     }
 }
 

@@ -48,6 +48,37 @@ impl Context {
             return None;
         }
         let mut data = vec![0u8; (w * h * 4) as usize];
+        self.read_pixels(x0, y0, w, h, &mut data);
+        Some(ImageData {
+            width: w as u32,
+            height: h as u32,
+            data,
+        })
+    }
+
+    /// `getImageData` into a buffer the caller allocated (the engine's own, so that it counts
+    /// against the dweet's memory budget): `out` must hold `|sw| * |sh| * 4` bytes, zeroed;
+    /// false (and `out` untouched) when the arguments do not give that size.
+    pub fn get_image_data_into(&self, sx: f64, sy: f64, sw: f64, sh: f64, out: &mut [u8]) -> bool {
+        let (sx, sy, sw, sh) = (
+            to_int32(sx) as i64,
+            to_int32(sy) as i64,
+            to_int32(sw) as i64,
+            to_int32(sh) as i64,
+        );
+        let (x0, w) = if sw < 0 { (sx + sw, -sw) } else { (sx, sw) };
+        let (y0, h) = if sh < 0 { (sy + sh, -sh) } else { (sy, sh) };
+        let (w, h) = (w as u64, h as u64);
+        if w == 0 || h == 0 || out.len() as u64 != w * h * 4 {
+            return false;
+        }
+        self.read_pixels(x0, y0, w, h, out);
+        true
+    }
+
+    /// The straight RGBA of the `w x h` box at `(x0, y0)` into `data` (zeroed), transparent
+    /// black outside the canvas.
+    fn read_pixels(&self, x0: i64, y0: i64, w: u64, h: u64, data: &mut [u8]) {
         if let Some(p) = self.pixmap() {
             for j in 0..h as i64 {
                 for i in 0..w as i64 {
@@ -64,11 +95,6 @@ impl Context {
                 }
             }
         }
-        Some(ImageData {
-            width: w as u32,
-            height: h as u32,
-            data,
-        })
     }
 
     /// `x.putImageData(img, dx, dy)`: writes the pixels as they are, premultiplied (no

@@ -56,6 +56,8 @@ pub mod style;
 pub mod svg_path;
 pub mod text;
 
+use crate::budget::{bytes_text, Budget, Charge};
+use std::sync::Arc;
 use tiny_skia::{Pixmap, PremultipliedColorU8};
 
 pub use composite::CompositeOp;
@@ -79,14 +81,16 @@ pub const DEFAULT_HEIGHT: u32 = 1080;
 /// that failed to allocate it.
 pub const MAX_AREA: u64 = 1 << 28;
 
-/// The largest width or height a canvas may have (Chrome's limit).
+/// The largest width or height that gets a bitmap (Chrome's limit). A larger `c.width` reads
+/// back as assigned (up to 2^31-1, the IDL reflection's range), with no bitmap.
 pub const MAX_SIDE: u32 = 32767;
 
 /// The canvas `c` and its 2D context `x`.
 ///
 /// # Guarantees
-/// - `pixmap()` is `Some` exactly when the canvas is non-empty and within [`MAX_AREA`], and then
-///   its size is `canvas_width() x canvas_height()`.
+/// - `pixmap()` is `Some` exactly when the canvas is non-empty, within [`MAX_AREA`] and
+///   [`MAX_SIDE`], and its bitmap fits the memory budget ([`Context::set_budget`]); then its
+///   size is `canvas_width() x canvas_height()`.
 /// - Every pixel is valid premultiplied RGBA, whatever calls were made.
 #[derive(Debug, Clone)]
 pub struct Context {
@@ -98,6 +102,8 @@ pub struct Context {
     pub(crate) path: path::PathState,
     style: CanvasStyle,
     frame: u64,
+    budget: Option<Arc<Budget>>,
+    pixmap_charge: Charge,
 }
 
 impl Default for Context {
@@ -123,6 +129,8 @@ impl Context {
             path: path::PathState::default(),
             style: CanvasStyle::default(),
             frame: 0,
+            budget: None,
+            pixmap_charge: Charge::default(),
         };
         x.resize(width, height);
         x
@@ -142,8 +150,8 @@ impl Context {
     /// `v` is the current width.
     ///
     /// `v` goes through the IDL `unsigned long` conversion: ToUint32, and a value past 2^31-1
-    /// (a negative number, say) sets the HTML default of 300. Widths past [`MAX_SIDE`] are
-    /// clamped to it.
+    /// (a negative number, say) sets the HTML default of 300. A width past [`MAX_SIDE`] reads
+    /// back as set, as in Chrome, and leaves the canvas without a bitmap.
     pub fn set_canvas_width(&mut self, v: f64) {
         let w = idl_dimension(v, 300);
         self.resize(w, self.height);
@@ -157,17 +165,21 @@ impl Context {
 
     /// Sets both sizes at once with one reset (the site's restart runs both assignments).
     pub fn resize(&mut self, width: u32, height: u32) {
-        self.width = width.min(MAX_SIDE);
-        self.height = height.min(MAX_SIDE);
+        self.width = width.min(i32::MAX as u32);
+        self.height = height.min(i32::MAX as u32);
         let area = self.width as u64 * self.height as u64;
-        self.pixmap = if area == 0 || area > MAX_AREA {
-            None
-        } else {
-            Pixmap::new(self.width, self.height)
-        };
+        self.pixmap = None;
+        self.pixmap_charge = Charge::default();
+        if area != 0 && area <= MAX_AREA && self.width <= MAX_SIDE && self.height <= MAX_SIDE {
+            let (w, h) = (self.width, self.height);
+            if let Some(c) = self.admit(area * 4, || format!("a {w}x{h} canvas")) {
+                self.pixmap = Pixmap::new(w, h);
+                self.pixmap_charge = c;
+            }
+        }
         self.state = DrawState::default();
         self.stack.clear();
-        self.path = path::PathState::default();
+        self.path = self.path.emptied();
     }
 
     /// The canvas's CSS (`c.style`).
@@ -193,6 +205,79 @@ impl Context {
     /// Sets the global `frame` (the runner does this before each call).
     pub fn set_frame(&mut self, frame: u64) {
         self.frame = frame;
+    }
+
+    /// Charges everything this canvas allocates from now on (its bitmap, layers, outlines,
+    /// the path) to `budget`, the bitmap it has included; `None` stops charging. If the bitmap
+    /// does not fit, the canvas loses it (drawing does nothing) and the refusal is recorded.
+    pub fn set_budget(&mut self, budget: Option<Arc<Budget>>) {
+        let same = match (&self.budget, &budget) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        if same {
+            return;
+        }
+        self.pixmap_charge = Charge::default();
+        self.path.charge = Charge::default();
+        self.budget = budget;
+        if let Some(p) = &self.pixmap {
+            let (w, h) = (p.width(), p.height());
+            match self.admit(w as u64 * h as u64 * 4, || format!("a {w}x{h} canvas")) {
+                Some(c) => self.pixmap_charge = c,
+                None => self.pixmap = None,
+            }
+        }
+        self.path.charge = match &self.budget {
+            Some(b) => Charge::new(b, 0).unwrap_or_default(),
+            None => Charge::default(),
+        };
+        let bytes = self.path.bytes();
+        if !self.path.charge.resize(bytes) {
+            self.path = self.path.emptied();
+        }
+    }
+
+    /// The budget this canvas charges, if any.
+    pub fn budget(&self) -> Option<&Arc<Budget>> {
+        self.budget.as_ref()
+    }
+
+    /// Charges `bytes` for a buffer (`what` names it for the report): `Some` to go ahead,
+    /// `None` when it does not fit, the refusal recorded. Without a budget it always fits.
+    pub(crate) fn admit(&self, bytes: u64, what: impl FnOnce() -> String) -> Option<Charge> {
+        let Some(b) = &self.budget else {
+            return Some(Charge::default());
+        };
+        let fits = usize::try_from(bytes)
+            .ok()
+            .and_then(|n| Charge::new(b, n));
+        if fits.is_none() {
+            b.refuse(|| {
+                format!(
+                    "{} needs {}, over the memory budget of {} ({} in use); nothing drawn",
+                    what(),
+                    bytes_text(bytes),
+                    bytes_text(b.limit() as u64),
+                    bytes_text(b.used() as u64)
+                )
+            });
+        }
+        fits
+    }
+
+    /// True once the current call's deadline has passed (a long native call then stops
+    /// drawing; the engine pauses the dweet).
+    pub(crate) fn past_deadline(&self) -> bool {
+        self.budget.as_ref().is_some_and(|b| b.past_deadline())
+    }
+
+    /// Records a call stopped at its deadline, for the report.
+    pub(crate) fn stopped_at_deadline(&self, what: &str) {
+        if let Some(b) = &self.budget {
+            b.refuse(|| format!("{what} ran past the frame's time limit and was stopped"));
+        }
     }
 
     /// The bitmap, or `None` for an empty or unallocatable canvas.
@@ -281,7 +366,11 @@ mod tests {
         x.set_canvas_height(7.9);
         assert_eq!(x.canvas_height(), 7);
         x.resize(40000, 40000);
-        assert_eq!(x.canvas_width(), MAX_SIDE);
+        assert_eq!(x.canvas_width(), 40000);
         assert!(x.pixmap().is_none());
+        x.set_canvas_width(1e9);
+        assert_eq!(x.canvas_width(), 1_000_000_000);
+        x.set_canvas_width(3e9);
+        assert_eq!(x.canvas_width(), 300);
     }
 }

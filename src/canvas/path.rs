@@ -51,14 +51,63 @@ pub struct PathState {
     pub(crate) current: Option<(f64, f64)>,
     /// Where the current subpath started (for `closePath`).
     pub(crate) start: Option<(f64, f64)>,
+    /// The path's storage charged to the canvas's memory budget, in steps of
+    /// [`PATH_CHARGE_STEP`] points.
+    pub(crate) charge: crate::budget::Charge,
 }
 
+/// Bytes a path segment costs in storage (its verb and up to three points, with slack).
+pub const PATH_POINT_BYTES: usize = 24;
+/// The path's charge grows every this many segments.
+pub const PATH_CHARGE_STEP: usize = 4096;
+
 impl PathState {
+    /// The bytes the path's storage is charged for.
+    pub(crate) fn bytes(&self) -> usize {
+        self.builder.len().div_ceil(PATH_CHARGE_STEP) * PATH_CHARGE_STEP * PATH_POINT_BYTES
+    }
+
+    /// After a point was added: grows the charge at each step; when the budget refuses it, the
+    /// path is emptied (so its memory comes back and nothing of it is drawn), and the refusal
+    /// recorded.
+    fn grew(&mut self) {
+        let n = self.builder.len();
+        if n % PATH_CHARGE_STEP != 1 {
+            return;
+        }
+        let bytes = self.bytes();
+        if !self.charge.resize(bytes) {
+            if let Some(b) = self.charge.budget() {
+                b.refuse(|| {
+                    format!(
+                        "the current path of {n} points needs {}, over the memory budget of {}; \
+                         the path was emptied",
+                        crate::budget::bytes_text(bytes as u64),
+                        crate::budget::bytes_text(b.limit() as u64)
+                    )
+                });
+            }
+            self.builder = PathBuilder::new();
+            self.current = None;
+            self.start = None;
+            self.charge.resize(0);
+        }
+    }
+
+    /// An empty path charged to the same budget as this one.
+    pub(crate) fn emptied(&self) -> PathState {
+        PathState {
+            charge: self.charge.empty_twin(),
+            ..Default::default()
+        }
+    }
+
     /// Starts a subpath at a canvas-space point.
     pub(crate) fn device_move_to(&mut self, (x, y): (f64, f64)) {
         self.builder.move_to(x as f32, y as f32);
         self.current = Some((x, y));
         self.start = Some((x, y));
+        self.grew();
     }
 
     /// A line to a canvas-space point; a `moveTo` when there is no current point.
@@ -68,6 +117,7 @@ impl PathState {
         }
         self.builder.line_to(x as f32, y as f32);
         self.current = Some((x, y));
+        self.grew();
     }
 
     /// A cubic Bézier from the current point (which must exist) to `p3`, in canvas space.
@@ -81,6 +131,7 @@ impl PathState {
             p3.1 as f32,
         );
         self.current = Some(p3);
+        self.grew();
     }
 
     /// A quadratic Bézier from the current point (which must exist) to `p2`, in canvas space.
@@ -88,6 +139,7 @@ impl PathState {
         self.builder
             .quad_to(p1.0 as f32, p1.1 as f32, p2.0 as f32, p2.1 as f32);
         self.current = Some(p2);
+        self.grew();
     }
 
     /// `moveTo(x, y)` with the point mapped by `m`. Non-finite arguments: ignored.
@@ -156,7 +208,7 @@ impl DrawState {
 impl Context {
     /// `x.beginPath()`: empties the current path.
     pub fn begin_path(&mut self) {
-        self.path = PathState::default();
+        self.path = self.path.emptied();
     }
 
     /// `x.moveTo(x, y)`: starts a new subpath. Non-finite arguments: ignored.

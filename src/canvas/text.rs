@@ -289,6 +289,30 @@ impl Context {
         }
     }
 
+    /// The device box a glyph must touch to change a pixel: the canvas grown by what a text
+    /// draw can spread (stroke and bold widths under the transform, shadow, filter), or `None`
+    /// when that cannot be bounded (then every glyph is drawn).
+    fn text_view(&self) -> Option<(f64, f64, f64, f64)> {
+        if self.state.composite.clears_outside() {
+            return None; // an empty shape still clears the canvas: keep every glyph
+        }
+        let m = &self.state.transform;
+        let stretch = (m.a.abs() + m.b.abs()).max(m.c.abs() + m.d.abs());
+        let s = &self.state.shadow;
+        let spread = (self.state.line_width * self.state.miter_limit.max(2.0)
+            + self.state.font.size)
+            * stretch
+            + self.state.filter.reach() as f64
+            + s.reach() as f64
+            + s.offset_x.abs().max(s.offset_y.abs())
+            + 4.0;
+        if !spread.is_finite() || spread > 1e7 {
+            return None;
+        }
+        let (w, h) = (self.canvas_width() as f64, self.canvas_height() as f64);
+        Some((-spread, -spread, w + spread, h + spread))
+    }
+
     /// The outlines of `text` at `(x, y)` in user space and the transform to draw them with,
     /// or `None` when nothing is to be drawn.
     fn text_paths(
@@ -310,6 +334,11 @@ impl Context {
             return None;
         }
         let spec = &self.state.font;
+        let chars = text.chars().count() as u64;
+        let _layout = self.admit(
+            chars * std::mem::size_of::<super::glyphs::Placed>() as u64,
+            || format!("the layout of a text {chars} characters long"),
+        )?;
         let line = layout(text, spec);
         let condense = match max_width {
             Some(m) if m < line.width => m / line.width,
@@ -320,8 +349,43 @@ impl Context {
         let (mut all, mut bold) = (PathBuilder::new(), PathBuilder::new());
         let mut bold_width = 0.0;
         let snap = GlyphSnap::new(&self.state.transform, spec.size);
-        for g in &line.glyphs {
+        let seen = self.text_view();
+        let m = self.state.transform;
+        let mut outlines = self.admit(0, String::new)?;
+        for (i, g) in line.glyphs.iter().enumerate() {
+            if i % 1024 == 1023 {
+                if self.past_deadline() {
+                    self.stopped_at_deadline(&format!("a text of {chars} characters"));
+                    return None;
+                }
+                let bytes = (all.len() + bold.len()) * super::path::PATH_POINT_BYTES;
+                if !outlines.resize(bytes) {
+                    let _ = self.admit(bytes as u64, || {
+                        format!("the outlines of a text {chars} characters long")
+                    });
+                    return None;
+                }
+            }
             let (ox, oy) = snap.origin(x0 + g.x * condense, y0);
+            // A glyph whose box lies outside every pixel it could reach (with stroke, shadow
+            // and filter) is left out: the pixels are the same, and long text costs what
+            // shows of it.
+            if let (Some(view), Some(b)) = (seen, g.face.id.face().face.glyph_bounding_box(g.glyph))
+            {
+                let (sx, sy) = (g.scale * condense, g.scale);
+                let skew = if g.face.fake_italic { FAKE_ITALIC_SKEW } else { 0.0 };
+                let mut bx = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+                for fx in [b.x_min as f64, b.x_max as f64] {
+                    for fy in [b.y_min as f64, b.y_max as f64] {
+                        let (ux, uy) = (ox + sx * (fx + skew * fy), oy - sy * fy);
+                        let (dx, dy) = m.apply(ux, uy);
+                        bx = (bx.0.min(dx), bx.1.min(dy), bx.2.max(dx), bx.3.max(dy));
+                    }
+                }
+                if bx.2 < view.0 || bx.0 > view.2 || bx.3 < view.1 || bx.1 > view.3 {
+                    continue;
+                }
+            }
             for pb in [Some(&mut all), g.face.fake_bold.then_some(&mut bold)]
                 .into_iter()
                 .flatten()

@@ -64,6 +64,11 @@ pub struct JsFlags {
     /// Math.random seed for JavaScript dweets (mulberry32; default 0).
     #[arg(long, value_name = "N")]
     pub seed: Option<u32>,
+    /// Memory budget of the dweet (its JavaScript heap and canvas together): bytes, or with K,
+    /// M, G (powers of 1024). Default 8G. A request over it fails as in a browser and is
+    /// reported.
+    #[arg(long, value_name = "SIZE", value_parser = memory_size)]
+    pub memory: Option<usize>,
 }
 
 impl JsFlags {
@@ -71,6 +76,35 @@ impl JsFlags {
     pub fn given(&self) -> bool {
         self.js.is_some() || self.code.is_some()
     }
+}
+
+/// The most worker threads `--threads` accepts.
+pub const MAX_THREADS: usize = 256;
+
+/// `--threads N`: 0 (all cores) to [`MAX_THREADS`].
+pub fn threads(s: &str) -> Result<usize, String> {
+    let n: u64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number of threads"))?;
+    if n > MAX_THREADS as u64 {
+        return Err(format!(
+            "{n} is more than the {MAX_THREADS} threads dweet runs at most (0 means all cores)"
+        ));
+    }
+    Ok(n as usize)
+}
+
+/// `--memory SIZE`: at least [`crate::budget::MIN_MEMORY`].
+pub fn memory_size(s: &str) -> Result<usize, String> {
+    let n = crate::budget::parse_size(s)?;
+    if n < crate::budget::MIN_MEMORY {
+        return Err(format!(
+            "{s} is below the smallest budget, {} MiB",
+            crate::budget::MIN_MEMORY >> 20
+        ));
+    }
+    Ok(n)
 }
 
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
@@ -92,12 +126,44 @@ pub struct DweetFlags {
     /// Tone-mapping gamma.
     #[arg(long, value_name = "G")]
     pub gamma: Option<f64>,
-    /// Worker threads for dweets that use them (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads for dweets that use them (default: all cores; at most 256).
+    #[arg(long, value_name = "N", value_parser = threads)]
     pub threads: Option<usize>,
 }
 
 impl DweetFlags {
+    /// The flags given, by name (`--model`), to say which do not apply to a dweet.
+    pub fn given(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        let pairs = [
+            ("--model", self.model.is_some()),
+            ("--photons", self.photons.is_some()),
+            ("--scale", self.scale.is_some()),
+            ("--exposure", self.exposure.is_some()),
+            ("--gamma", self.gamma.is_some()),
+            ("--threads", self.threads.is_some()),
+        ];
+        for (name, set) in pairs {
+            if set {
+                v.push(name);
+            }
+        }
+        v
+    }
+
+    /// An error when settings were given for a dweet that reads none (every dweet but
+    /// `photon`, and JavaScript).
+    pub fn check_applies(&self, dweet: &str) -> anyhow::Result<()> {
+        let given = self.given();
+        if given.is_empty() || dweet == "photon" {
+            return Ok(());
+        }
+        anyhow::bail!(
+            "{} only apply to the photon dweet; {dweet} takes no settings",
+            given.join(", ")
+        )
+    }
+
     /// The flags as a settings bag for the registry.
     pub fn settings(&self) -> Settings {
         let mut s = Settings::new();

@@ -19,8 +19,8 @@ pub struct BenchArgs {
     /// Photon model: dweet, cube, ideal or fast.
     #[arg(long, value_name = "MODEL", default_value = "fast")]
     pub model: String,
-    /// Worker threads (default: all cores; the dweet model is sequential).
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (default: all cores; at most 256; the dweet model is sequential).
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::args::threads)]
     pub threads: usize,
     /// Scene scale in cells per unit (15: a 1920-wide canvas).
     #[arg(long, value_name = "K", default_value_t = 1)]
@@ -45,6 +45,8 @@ impl BenchArgs {
                 self.name
             );
         }
+        // The scale checked as the dweet checks it, with its whole message.
+        crate::photon::Config::from_settings(&crate::Settings::new().with("scale", self.scale))?;
         Ok(BenchConfig {
             model: ModelKind::parse(&self.model).context("--model")?,
             seconds: self.seconds,
@@ -58,7 +60,8 @@ impl BenchArgs {
 
 /// Runs `dweet bench`.
 pub fn run(a: BenchArgs) -> Result<ExitCode> {
-    let r = bench::run(&a.config()?)?;
+    let cfg = a.config()?;
+    let r = with_progress(cfg.seconds, || bench::run(&cfg))?;
     let mut out = std::io::stdout().lock();
     if a.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&r)?)?;
@@ -66,6 +69,31 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         write_table(&mut out, &r)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `f` with a progress bar on stderr that follows the wall clock against the `seconds`
+/// of tracing asked for (shown after a second, on a terminal only: [`crate::progress`]).
+pub fn with_progress<R>(seconds: f64, f: impl FnOnce() -> R) -> R {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let done = Arc::new(AtomicBool::new(false));
+    let ticker = {
+        let done = done.clone();
+        let len = (seconds * 1000.0).ceil().max(1.0) as u64;
+        std::thread::spawn(move || {
+            let started = std::time::Instant::now();
+            let mut p = crate::progress::Progress::new(len, "bench photon (ms of tracing)");
+            while !done.load(Ordering::Relaxed) {
+                p.set((started.elapsed().as_millis() as u64).min(len));
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            p.finish();
+        })
+    };
+    let r = f();
+    done.store(true, Ordering::Relaxed);
+    let _ = ticker.join();
+    r
 }
 
 /// The table `dweet bench photon` prints.

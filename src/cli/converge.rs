@@ -26,8 +26,8 @@ pub struct ConvergeArgs {
     /// Photon model: dweet (faithful), cube, ideal, or any other the build has.
     #[arg(long, value_name = "MODEL", default_value = "dweet")]
     pub model: String,
-    /// Worker threads (default: all cores). The rows' errors do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (default: all cores; at most 256). The rows' errors do not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::args::threads)]
     pub threads: usize,
     /// Photons per u(t) call (the dweet's own is 8320, one per pixel).
     #[arg(long, value_name = "N", default_value_t = crate::photon::DEFAULT_PHOTONS)]
@@ -95,6 +95,18 @@ impl ConvergeArgs {
                 bail!("--target must be a positive relative RMSE such as 0.02, not {t}");
             }
         }
+        if let Some(p) = &self.plot {
+            let png = p
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            if !png {
+                bail!("--plot {}: the plot is a PNG; name it FILE.png", p.display());
+            }
+            check_writable(p).context("--plot")?;
+        }
+        if let Some(p) = &self.csv {
+            check_writable(p).context("--csv")?;
+        }
         let model = ModelKind::parse(&self.model).context("--model")?;
         let against = match &self.against {
             Some(m) => ModelKind::parse(m).context("--against")?,
@@ -120,6 +132,26 @@ impl ConvergeArgs {
     }
 }
 
+/// Checks, before a long run, that a file can be written at `p`: its directory exists and `p`
+/// is not a directory.
+pub fn check_writable(p: &Path) -> Result<()> {
+    if p.is_dir() {
+        bail!("{} is a directory", p.display());
+    }
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        bail!("{}: the directory {} does not exist", p.display(), dir.display());
+    }
+    let md = std::fs::metadata(dir).with_context(|| format!("reading {}", dir.display()))?;
+    if md.permissions().readonly() {
+        bail!("{}: the directory {} is read-only", p.display(), dir.display());
+    }
+    Ok(())
+}
+
 /// Runs `dweet converge`.
 pub fn run(a: ConvergeArgs) -> Result<ExitCode> {
     let (cfg, key) = a.config()?;
@@ -133,13 +165,17 @@ pub fn run(a: ConvergeArgs) -> Result<ExitCode> {
         writeln!(out, "{}", HEADER)?;
     }
     let mut print_err = None;
+    let len = (cfg.seconds * 1000.0).ceil().max(1.0) as u64;
+    let mut progress = crate::progress::Progress::new(len, "converge photon (ms)");
     let report = converge::run(&cfg, &r, a.target, |row| {
+        progress.set(((row.seconds * 1000.0) as u64).min(len));
         if !a.json {
             if let Err(e) = writeln!(out, "{}", table_line(row)) {
                 print_err.get_or_insert(e);
             }
         }
     })?;
+    progress.finish();
     if let Some(e) = print_err {
         return Err(e.into());
     }

@@ -35,6 +35,22 @@ pub struct CorpusArgs {
     /// Frame time limit in milliseconds (the site's is 4100).
     #[arg(long, value_name = "MS", default_value_t = 4100)]
     pub frame_limit_ms: u64,
+    /// Memory budget of each dweet (JavaScript heap and canvas): bytes, or with K, M, G.
+    /// Default 8G divided by the worker count.
+    #[arg(long, value_name = "SIZE", value_parser = crate::cli::args::memory_size)]
+    pub memory: Option<usize>,
+    /// Worker processes (default: all cores; at most 256). Each dweet runs in a worker, so a
+    /// dweet that takes its process down loses only its own result.
+    #[arg(long, value_name = "N", value_parser = crate::cli::args::threads)]
+    pub threads: Option<usize>,
+    /// Append each dweet's outcome to FILE as a JSON line as soon as it is known (a killed run
+    /// keeps what it finished).
+    #[arg(long, value_name = "FILE")]
+    pub results: Option<PathBuf>,
+    /// Run as a worker: dweets as JSON lines on stdin, outcomes on stdout (used by `corpus`
+    /// itself).
+    #[arg(long, hide = true)]
+    pub worker: bool,
 }
 
 /// Runs `dweet corpus`.
@@ -52,3 +68,7 @@ pub fn run(a: CorpusArgs) -> Result<ExitCode> {
 #[cfg(feature = "js")]
 #[path = "corpus_report.rs"]
 mod report;
+
+#[cfg(feature = "js")]
+#[path = "corpus_workers.rs"]
+pub mod workers;

@@ -60,6 +60,22 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 pub(super) fn run(a: CorpusArgs) -> Result<ExitCode> {
+    let workers = match a.threads {
+        Some(n) if n > 0 => n,
+        _ => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let memory = a
+        .memory
+        .unwrap_or((crate::budget::DEFAULT_MEMORY / workers).max(crate::budget::MIN_MEMORY));
+    let opts = JsOptions {
+        seed: a.seed,
+        frame_limit: Duration::from_millis(a.frame_limit_ms),
+        memory,
+    };
+    if a.worker {
+        super::workers::serve(a.frames, opts)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let mut entries = corpus::load(&a.corpus)?;
     if let Some(n) = a.take {
         entries.truncate(n);
@@ -74,9 +90,29 @@ pub(super) fn run(a: CorpusArgs) -> Result<ExitCode> {
             Some(f.dweets.into_iter().map(|d| (d.id, d)).collect())
         }
     };
-    let opts = JsOptions {
-        seed: a.seed,
-        frame_limit: Duration::from_millis(a.frame_limit_ms),
+    let results = match &a.results {
+        Some(p) => Some(Mutex::new(
+            std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(p)
+                .with_context(|| format!("opening --results {}", p.display()))?,
+        )),
+        None => None,
+    };
+    let cmd = super::workers::WorkerCommand {
+        args: vec![
+            "corpus".into(),
+            "--worker".into(),
+            "--frames".into(),
+            a.frames.to_string(),
+            "--seed".into(),
+            a.seed.to_string(),
+            "--frame-limit-ms".into(),
+            a.frame_limit_ms.to_string(),
+            "--memory".into(),
+            memory.to_string(),
+        ],
     };
     let started = Instant::now();
     let done = AtomicU64::new(0);
@@ -84,12 +120,25 @@ pub(super) fn run(a: CorpusArgs) -> Result<ExitCode> {
         entries.len() as u64,
         "corpus",
     ));
-    let outcomes = corpus::run_all(&entries, a.frames, opts, || {
+    let write_err: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let outcomes = super::workers::run_all(&entries, workers, &cmd, |o| {
+        if let Some(f) = &results {
+            if let (Ok(mut f), Ok(line)) = (f.lock(), serde_json::to_string(o)) {
+                if let Err(e) = writeln!(f, "{line}").and_then(|_| f.flush()) {
+                    if let Ok(mut w) = write_err.lock() {
+                        w.get_or_insert(e);
+                    }
+                }
+            }
+        }
         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
         if let Ok(mut b) = bar.lock() {
             b.set(n);
         }
-    });
+    })?;
+    if let Some(e) = write_err.into_inner().ok().flatten() {
+        return Err(anyhow::Error::from(e).context("writing --results"));
+    }
     if let Ok(b) = bar.lock() {
         b.finish();
     }

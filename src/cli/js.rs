@@ -25,17 +25,15 @@ pub fn source(f: &JsFlags) -> Result<Option<Source>> {
     }
     let Some(path) = &f.js else { return Ok(None) };
     if path.as_os_str() == "-" {
-        let mut code = String::new();
-        std::io::stdin()
-            .read_to_string(&mut code)
-            .context("reading the dweet's JavaScript from stdin")?;
+        let code = read_limited(std::io::stdin().lock(), "stdin")?;
         return Ok(Some(Source {
             name: "stdin".into(),
             code,
         }));
     }
-    let code = std::fs::read_to_string(path)
+    let file = std::fs::File::open(path)
         .with_context(|| format!("reading the dweet's JavaScript from {}", path.display()))?;
+    let code = read_limited(file, &path.display().to_string())?;
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -56,6 +54,27 @@ pub fn source(f: &JsFlags) -> Result<Option<Source>> {
     }))
 }
 
+/// The most JavaScript `--js` reads: 16 MiB (a dweet is 140 characters; the longest file the
+/// project runs is a few kilobytes).
+pub const MAX_CODE_BYTES: u64 = 16 << 20;
+
+/// Reads at most [`MAX_CODE_BYTES`] of UTF-8 from `r` (`what` names it), with a clear error past
+/// that, instead of reading `/dev/zero` until memory runs out.
+pub fn read_limited(r: impl Read, what: &str) -> Result<String> {
+    let mut bytes = Vec::new();
+    r.take(MAX_CODE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("reading the dweet's JavaScript from {what}"))?;
+    if bytes.len() as u64 > MAX_CODE_BYTES {
+        anyhow::bail!(
+            "the dweet's JavaScript from {what} is longer than {} MiB, the most --js reads",
+            MAX_CODE_BYTES >> 20
+        );
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| anyhow::anyhow!("the dweet's JavaScript from {what} is not UTF-8: {e}"))
+}
+
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(feature = "js")]
 pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
@@ -64,6 +83,7 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
     };
     let opts = crate::js::JsOptions {
         seed: f.seed.unwrap_or(0),
+        memory: f.memory.unwrap_or(crate::budget::DEFAULT_MEMORY),
         ..Default::default()
     };
     let d = crate::js::JsDweet::new(&src.code, opts)?;
@@ -111,9 +131,26 @@ impl crate::Dweet for Reporting {
     fn frame(&mut self, t: f64, x: &mut crate::Context) {
         let paused = self.inner.timed_out();
         self.inner.frame(t, x);
-        if let (Some(e), false) = (self.inner.last_error(), paused) {
-            if let Some(line) = self.log.record(&e.message) {
-                eprintln!("dweet: {} frame {}: {line}", self.name, self.n);
+        if !paused {
+            if let Some(r) = self.inner.last_refusal() {
+                let more = if r.count > 1 {
+                    format!(" ({} requests refused in this frame)", r.count)
+                } else {
+                    String::new()
+                };
+                if let Some(line) = self.log.record(&format!("{}{more}", r.first)) {
+                    crate::output::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
+                }
+            }
+            if let Some(e) = self.inner.last_error() {
+                let text = if self.inner.timed_out() {
+                    format!("{} (u is no longer called)", e.message)
+                } else {
+                    e.message.clone()
+                };
+                if let Some(line) = self.log.record(&text) {
+                    crate::output::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
+                }
             }
         }
         self.n += 1;

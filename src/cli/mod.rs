@@ -10,6 +10,7 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod signals;
 pub mod verify;
 
 use crate::registry;
@@ -21,6 +22,7 @@ use std::process::ExitCode;
 
 /// Entry point of the `dweet` binary.
 pub fn main() -> ExitCode {
+    signals::install();
     let args = Args::parse();
     match run(args) {
         Ok(code) => code,
@@ -28,7 +30,7 @@ pub fn main() -> ExitCode {
             if is_broken_pipe(&err) {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("dweet: {err:#}");
+            crate::output::err_line(&format!("dweet: {err:#}"));
             ExitCode::from(2)
         }
     }
@@ -80,14 +82,24 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = crate::capture::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
-        Some(js) => js,
+        Some(js) => {
+            a.dweet.check_applies("JavaScript given with --js or --code")?;
+            js
+        }
         None => {
             let name = a.name.clone().unwrap_or_default();
+            registry::find(&name)?;
+            a.dweet.check_applies(&name)?;
             let dweet = registry::build(&name, &a.dweet.settings())?;
             (name, dweet)
         }
     };
     let mut runner = crate::Runner::new(dweet);
+    if !a.js.given() {
+        if let Some(m) = a.js.memory {
+            runner.set_budget(Some(crate::budget::Budget::new(m)));
+        }
+    }
     let mut out = std::io::stdout().lock();
     let mut print_err = None;
     crate::capture::capture(&mut runner, &name, &frames, &a.out, a.raw, |p| {
@@ -110,10 +122,13 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
         paused: a.paused,
     };
     if let Some((name, dweet)) = js::build(&a.js)? {
+        a.dweet.check_applies("JavaScript given with --js or --code")?;
         opts.name = name;
         crate::window::run_dweet(dweet, &opts)?;
         return Ok(ExitCode::SUCCESS);
     }
+    registry::find(&a.name)?;
+    a.dweet.check_applies(&a.name)?;
     crate::window::run(opts)?;
     Ok(ExitCode::SUCCESS)
 }

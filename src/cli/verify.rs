@@ -1,6 +1,7 @@
 //! `dweet verify NAME`: the dweet's JavaScript (kept in its file under `dweets/`) in the engine
 //! against its Rust port, frame by frame (see [`crate::verify`]).
 
+use std::io::Write as _;
 use anyhow::Result;
 use clap::Args as ClapArgs;
 use std::process::ExitCode;
@@ -45,9 +46,9 @@ pub fn run(a: VerifyArgs) -> Result<ExitCode> {
     };
     let r = verify(&cfg)?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        writeln!(std::io::stdout().lock(), "{}", serde_json::to_string_pretty(&r)?)?;
     } else {
-        print!("{}", format_report(&r));
+        write!(std::io::stdout().lock(), "{}", format_report(&r))?;
     }
     Ok(if r.passed() {
         ExitCode::SUCCESS

@@ -189,13 +189,23 @@
     var w = Math.abs(sw | 0), h = Math.abs(sh | 0);
     if (w === 0) throw domError("IndexSizeError", "Failed to execute 'getImageData' on '" + ctxName + "': The source width is 0.");
     if (h === 0) throw domError("IndexSizeError", "Failed to execute 'getImageData' on '" + ctxName + "': The source height is 0.");
-    var data = N.getImageData(sx, sy, sw, sh);
-    if (data === null) throw new RangeError("Out of memory at ImageData creation");
+    // Chrome's limit and message for a buffer it cannot make. The buffer is made here, in the
+    // engine's heap, so that it counts against the dweet's memory budget.
+    var oom = "Failed to execute 'getImageData' on '" + ctxName + "': Out of memory at ImageData creation";
+    if (w * h > 268435456) throw new RangeError(oom);
+    var data;
+    try {
+      data = new Uint8ClampedArray(w * h * 4);
+    } catch (e) {
+      throw new RangeError(oom);
+    }
+    N.getImageData(data, sx, sy, sw, sh);
     return H.wrapImageData(data, w, h);
   });
   method(P, "putImageData", function putImageData(d, dx, dy) {
     own(this); need(arguments, 3, "putImageData", ctxName);
-    if (!(d instanceof H.ImageData))
+    if (!(d instanceof H.ImageData) || !(d.data instanceof Uint8ClampedArray) ||
+        typeof d.width !== "number" || typeof d.height !== "number")
       throw new TypeError("Failed to execute 'putImageData' on '" + ctxName + "': parameter 1 is not of type 'ImageData'.");
     if (arguments.length > 3) missing("x.putImageData(dirty rectangle)");
     N.putImageData(d.data, d.width, d.height, +dx, +dy);
@@ -210,13 +220,13 @@
   accessor(P, "globalAlpha", function () { return N.getNum("globalAlpha"); },
     function (v) { N.setGlobalAlpha(+v); });
   accessor(P, "globalCompositeOperation", function () { return N.getStr("globalCompositeOperation"); },
-    function (v) { N.setComposite(String(v)); });
+    function (v) { N.setComposite(H.text(v)); });
   accessor(P, "lineWidth", function () { return N.getNum("lineWidth"); },
     function (v) { N.setLineWidth(+v); });
   accessor(P, "lineCap", function () { return N.getStr("lineCap"); },
-    function (v) { N.setLineCap(String(v)); });
+    function (v) { N.setLineCap(H.text(v)); });
   accessor(P, "lineJoin", function () { return N.getStr("lineJoin"); },
-    function (v) { N.setLineJoin(String(v)); });
+    function (v) { N.setLineJoin(H.text(v)); });
   accessor(P, "miterLimit", function () { return N.getNum("miterLimit"); },
     function (v) { N.setMiterLimit(+v); });
   accessor(P, "imageSmoothingEnabled", function () { return N.getNum("imageSmoothingEnabled") !== 0; },
@@ -225,9 +235,9 @@
   // --- text (src/canvas/text.rs) --------------------------------------------------------------
   accessor(P, "font", function () { return N.getStr("font"); }, function (v) { N.setFont(H.text(v)); });
   accessor(P, "textAlign", function () { return N.getStr("textAlign"); },
-    function (v) { N.setTextAlign(String(v)); });
+    function (v) { N.setTextAlign(H.text(v)); });
   accessor(P, "textBaseline", function () { return N.getStr("textBaseline"); },
-    function (v) { N.setTextBaseline(String(v)); });
+    function (v) { N.setTextBaseline(H.text(v)); });
   function TextMetrics() { throw new TypeError("Illegal constructor"); }
   var metricNames = ["width", "actualBoundingBoxLeft", "actualBoundingBoxRight",
     "actualBoundingBoxAscent", "actualBoundingBoxDescent", "fontBoundingBoxAscent",
@@ -257,7 +267,7 @@
   accessor(P, "shadowOffsetY", function () { return N.getNum("shadowOffsetY"); },
     function (v) { N.setShadowOffsetY(+v); });
   accessor(P, "filter", function () { return N.getStr("filter"); },
-    function (v) { N.setFilter(String(v)); });
+    function (v) { N.setFilter(H.text(v)); });
 
   // Properties the Rust context does not have yet: reading gives the browser's default;
   // setting another value records the missing API and throws (see H.missing).
@@ -282,7 +292,7 @@
   accessor(CP, "width", function () { return N.width(); }, function (v) { N.setWidth(+v); });
   accessor(CP, "height", function () { return N.height(); }, function (v) { N.setHeight(+v); });
   var style = H.makeStyle(N);
-  accessor(CP, "style", function () { return style.proxy; }, function (v) { style.setText(String(v)); });
+  accessor(CP, "style", function () { return style.proxy; }, function (v) { style.setText(H.text(v)); });
   method(CP, "getContext", function getContext(type) {
     need(arguments, 1, "getContext", "HTMLCanvasElement");
     return String(type) === "2d" ? X : null;

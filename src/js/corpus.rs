@@ -9,7 +9,9 @@
 //!   touched: the first error is kept, to be checked against what a browser throws.
 //!
 //! Dweets run in parallel (rayon), one engine per dweet, so the result does not depend on the
-//! thread count.
+//! thread count. [`run_one`] is what one worker of `dweet corpus` runs for each dweet; the
+//! binary runs workers as child processes, so that a dweet that takes its process down costs
+//! that dweet's result only.
 
 use super::{JsDweet, JsErrorKind, JsOptions};
 use crate::Dweet as _;
@@ -69,7 +71,7 @@ impl Status {
 }
 
 /// What one dweet did.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Outcome {
     /// The dweet's id.
     pub id: u64,
@@ -77,8 +79,9 @@ pub struct Outcome {
     pub status: Status,
     /// The first error's text (`String(e)`), if any frame threw.
     pub error: Option<String>,
-    /// The first error's kind (`syntax`, `exception`, `timeout`, `missing-api`).
-    pub kind: Option<&'static str>,
+    /// The first error's kind (`syntax`, `exception`, `timeout`, `missing-api`; `crash` when
+    /// the dweet took its worker process down, `engine` when the engine could not start).
+    pub kind: Option<String>,
     /// The frame of the first error.
     pub error_frame: Option<u64>,
     /// The missing APIs it touched.
@@ -87,30 +90,47 @@ pub struct Outcome {
     pub error_frames: u64,
     /// Wall time per frame, in milliseconds.
     pub ms_per_frame: f64,
+    /// True when a call ran past the frame limit: the dweet was paused there, as the site
+    /// pauses it, and `u` was not called again.
+    #[serde(default)]
+    pub paused: bool,
+    /// The first request the memory budget refused (a buffer not allocated, a draw stopped at
+    /// the deadline), if any.
+    #[serde(default)]
+    pub refused: Option<String>,
+    /// The most memory the dweet's engine and canvas held at once, in bytes.
+    #[serde(default)]
+    pub peak_bytes: u64,
+}
+
+impl Outcome {
+    /// The outcome of a dweet that never ran to the end: `kind` and the `error` text.
+    pub fn failed(id: u64, kind: &str, error: String) -> Outcome {
+        Outcome {
+            id,
+            status: Status::Error,
+            error: Some(error),
+            kind: Some(kind.to_string()),
+            error_frame: None,
+            missing: vec![],
+            error_frames: 0,
+            ms_per_frame: 0.0,
+            paused: false,
+            refused: None,
+            peak_bytes: 0,
+        }
+    }
 }
 
 /// Runs one dweet for `frames` frames on the site's clock (as [`crate::Runner`] does), with
 /// panics caught (a panic would be a bug of this runtime, reported as an `InternalError`).
 pub fn run_one(e: &Entry, frames: u64, opts: JsOptions) -> Outcome {
     let started = Instant::now();
-    let mut out = Outcome {
-        id: e.id,
-        status: Status::Clean,
-        error: None,
-        kind: None,
-        error_frame: None,
-        missing: vec![],
-        error_frames: 0,
-        ms_per_frame: 0.0,
-    };
+    let mut out = Outcome::failed(e.id, "", String::new());
+    (out.status, out.error, out.kind) = (Status::Clean, None, None);
     let mut d = match JsDweet::new(&e.code, opts) {
         Ok(d) => d,
-        Err(err) => {
-            out.status = Status::Error;
-            out.error = Some(format!("InternalError: {err:#}"));
-            out.kind = Some("engine");
-            return out;
-        }
+        Err(err) => return Outcome::failed(e.id, "engine", format!("InternalError: {err:#}")),
     };
     let mut x = crate::Context::new();
     let mut ran = 0;
@@ -130,14 +150,19 @@ pub fn run_one(e: &Entry, frames: u64, opts: JsOptions) -> Outcome {
             out.error_frames += 1;
             if out.error.is_none() {
                 out.error = Some(message);
-                out.kind = Some(kind.name());
+                out.kind = Some(kind.name().to_string());
                 out.error_frame = Some(n);
             }
         }
+        if out.refused.is_none() {
+            out.refused = d.last_refusal().map(|r| r.first.clone());
+        }
         if d.timed_out() {
-            break; // paused for good
+            out.paused = true;
+            break; // paused for good, as the site pauses it: u is not called again
         }
     }
+    out.peak_bytes = d.budget().peak() as u64;
     out.ms_per_frame = started.elapsed().as_secs_f64() * 1000.0 / ran.max(1) as f64;
     out.missing = d.missing_apis();
     out.status = if !out.missing.is_empty() {

@@ -53,7 +53,52 @@
   function stubFunction(name) {
     G[name] = function () { H.missing(name); };
   }
-  ["document", "performance", "navigator", "location", "speechSynthesis", "localStorage",
+  // The clock a dweet reads: `Date` and `performance.now()` run on the frame clock, not the
+  // wall clock, so that reruns are byte-identical: Date.now() is a fixed epoch (2024-01-02
+  // UTC, DATE_EPOCH_MS in src/js/mod.rs) plus 1000 t, and the local time zone is UTC. (The
+  // site leaves both on the visitor's wall clock.)
+  var EPOCH = 1704153600000, nowMs = 0;
+  var RealDate = Date;
+  var Dp = RealDate.prototype;
+  function FrameDate(a, b, c, d, e, f, g) {
+    var n = arguments.length;
+    if (new.target === undefined) return Dp.toString.call(new RealDate(EPOCH + nowMs));
+    var args = n === 0 ? [EPOCH + nowMs] : n === 1 ? [a] :
+      [RealDate.UTC.apply(null, Array.prototype.slice.call(arguments))];
+    return Reflect.construct(RealDate, args, new.target);
+  }
+  FrameDate.prototype = Dp;
+  def(Dp, "constructor", { value: FrameDate, writable: true, configurable: true });
+  FrameDate.now = function now() { return EPOCH + nowMs; };
+  FrameDate.UTC = RealDate.UTC;
+  FrameDate.parse = RealDate.parse;
+  ["FullYear", "Month", "Date", "Day", "Hours", "Minutes", "Seconds", "Milliseconds"].forEach(function (k) {
+    def(Dp, "get" + k, { value: Dp["getUTC" + k], writable: true, configurable: true });
+    if (k !== "Day") def(Dp, "set" + k, { value: Dp["setUTC" + k], writable: true, configurable: true });
+  });
+  def(Dp, "getTimezoneOffset", { value: function getTimezoneOffset() { return 0; }, writable: true, configurable: true });
+  var days = ["Sun", "Mon", "Tue", "Wed", "Thu", "Fri", "Sat"];
+  var months = ["Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"];
+  function pad(v, n) { v = String(v); while (v.length < n) v = "0" + v; return v; }
+  function dateText(d) {
+    return days[d.getUTCDay()] + " " + months[d.getUTCMonth()] + " " + pad(d.getUTCDate(), 2) + " " +
+      (d.getUTCFullYear() < 0 ? "-" + pad(-d.getUTCFullYear(), 6) : pad(d.getUTCFullYear(), 4));
+  }
+  function timeText(d) {
+    return pad(d.getUTCHours(), 2) + ":" + pad(d.getUTCMinutes(), 2) + ":" + pad(d.getUTCSeconds(), 2) +
+      " GMT+0000 (Coordinated Universal Time)";
+  }
+  function valid(d, f) { return isNaN(d.getTime()) ? "Invalid Date" : f(d); }
+  def(Dp, "toString", { value: function toString() { return valid(this, function (d) { return dateText(d) + " " + timeText(d); }); }, writable: true, configurable: true });
+  def(Dp, "toDateString", { value: function toDateString() { return valid(this, dateText); }, writable: true, configurable: true });
+  def(Dp, "toTimeString", { value: function toTimeString() { return valid(this, timeText); }, writable: true, configurable: true });
+  G.Date = FrameDate;
+  G.performance = {
+    now: function now() { return nowMs; },
+    timeOrigin: EPOCH,
+  };
+
+  ["document", "navigator", "location", "speechSynthesis", "localStorage",
     "screen", "history", "crypto"].forEach(stubObject);
   ["Image", "Audio", "AudioContext", "webkitAudioContext", "OffscreenCanvas", "DOMMatrix",
     "requestAnimationFrame", "cancelAnimationFrame", "setTimeout", "setInterval", "clearTimeout",
@@ -83,6 +128,7 @@
   function step(t, f) {
     G.frame = f;
     G.time = t;
+    nowMs = t * 1000;
     try {
       if (typeof G.u !== "function") throw new TypeError("u is not a function");
       G.u(t);

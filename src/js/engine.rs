@@ -12,9 +12,12 @@
 //! `try` in the dweet can catch.
 
 use super::host::HostRef;
+use crate::budget::Budget;
+use rquickjs::allocator::{Allocator, RustAllocator};
 use rquickjs::{context::EvalOptions, Context, Ctx, Function, Object, Persistent, Runtime, Value};
 use std::cell::Cell;
 use std::rc::Rc;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 const SUPPORT_JS: &str = include_str!("support.js");
@@ -24,8 +27,85 @@ const DRIVER_JS: &str = include_str!("driver.js");
 /// The seeded `Math.random` (mulberry32), shared with the Node comparison harness.
 pub const PRELUDE_JS: &str = include_str!("prelude.js");
 
-/// The most memory the dweet's JavaScript may allocate; past it, allocations throw.
+/// The most memory the dweet's JavaScript may allocate by itself (QuickJS's own heap limit);
+/// the dweet's [`Budget`], shared with the canvas, is charged for every block too.
 pub const MEMORY_LIMIT: usize = 2 << 30;
+
+/// Bytes the allocator adds to each block (rquickjs's size header, with alignment).
+const HEADER: usize = 8;
+
+/// The engine's allocator: Rust's, with every block charged to the dweet's budget, so the
+/// JavaScript heap and the canvas share one limit. A block that does not fit is not allocated,
+/// and QuickJS throws its out-of-memory error.
+struct BudgetAlloc {
+    budget: Arc<Budget>,
+}
+
+fn rounded(size: usize) -> Option<usize> {
+    size.checked_add(7).map(|s| s / 8 * 8 + HEADER)
+}
+
+unsafe impl Allocator for BudgetAlloc {
+    fn alloc(&mut self, size: usize) -> *mut u8 {
+        let Some(n) = rounded(size).filter(|&n| self.budget.try_charge(n)) else {
+            return std::ptr::null_mut();
+        };
+        let p = RustAllocator.alloc(size);
+        if p.is_null() {
+            self.budget.release(n);
+        }
+        p
+    }
+
+    fn calloc(&mut self, count: usize, size: usize) -> *mut u8 {
+        let Some(total) = count.checked_mul(size).filter(|&t| t > 0) else {
+            return std::ptr::null_mut();
+        };
+        let Some(n) = rounded(total).filter(|&n| self.budget.try_charge(n)) else {
+            return std::ptr::null_mut();
+        };
+        let p = RustAllocator.calloc(1, total);
+        if p.is_null() {
+            self.budget.release(n);
+        }
+        p
+    }
+
+    unsafe fn dealloc(&mut self, ptr: *mut u8) {
+        if ptr.is_null() {
+            return;
+        }
+        let n = RustAllocator::usable_size(ptr) + HEADER;
+        RustAllocator.dealloc(ptr);
+        self.budget.release(n);
+    }
+
+    unsafe fn realloc(&mut self, ptr: *mut u8, new_size: usize) -> *mut u8 {
+        if ptr.is_null() {
+            return self.alloc(new_size);
+        }
+        let old = RustAllocator::usable_size(ptr) + HEADER;
+        let Some(new) = rounded(new_size) else {
+            return std::ptr::null_mut();
+        };
+        if new > old && !self.budget.try_charge(new - old) {
+            return std::ptr::null_mut();
+        }
+        let p = RustAllocator.realloc(ptr, new_size);
+        if p.is_null() {
+            if new > old {
+                self.budget.release(new - old);
+            }
+        } else if new < old {
+            self.budget.release(old - new);
+        }
+        p
+    }
+
+    unsafe fn usable_size(ptr: *mut u8) -> usize {
+        RustAllocator::usable_size(ptr)
+    }
+}
 
 /// The most native stack the dweet's JavaScript may use; deeper recursion throws RangeError.
 pub const STACK_LIMIT: usize = 1 << 20;
@@ -53,9 +133,10 @@ pub struct Engine {
     step: Persistent<Function<'static>>,
     pointer: Persistent<Function<'static>>,
     context: Context,
-    _runtime: Runtime,
+    runtime: Runtime,
     deadline: Rc<Cell<Option<Instant>>>,
     interrupted: Rc<Cell<bool>>,
+    budget: Arc<Budget>,
 }
 
 impl std::fmt::Debug for Engine {
@@ -84,10 +165,14 @@ fn text_of<'js>(ctx: &Ctx<'js>, v: Value<'js>) -> String {
 }
 
 impl Engine {
-    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed`.
-    pub fn new(host: &HostRef, seed: u32) -> anyhow::Result<Engine> {
-        let runtime = Runtime::new().map_err(|e| anyhow::anyhow!("starting QuickJS: {e}"))?;
-        runtime.set_memory_limit(MEMORY_LIMIT);
+    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed`, its heap charged
+    /// to `budget`.
+    pub fn new(host: &HostRef, seed: u32, budget: &Arc<Budget>) -> anyhow::Result<Engine> {
+        let runtime = Runtime::new_with_alloc(BudgetAlloc {
+            budget: budget.clone(),
+        })
+        .map_err(|e| anyhow::anyhow!("starting QuickJS: {e}"))?;
+        runtime.set_memory_limit(MEMORY_LIMIT.min(budget.limit()));
         runtime.set_max_stack_size(STACK_LIMIT);
         let deadline: Rc<Cell<Option<Instant>>> = Rc::new(Cell::new(None));
         let interrupted = Rc::new(Cell::new(false));
@@ -145,10 +230,28 @@ impl Engine {
             step,
             pointer,
             context,
-            _runtime: runtime,
+            runtime,
             deadline,
             interrupted,
+            budget: budget.clone(),
         })
+    }
+
+    /// Runs the queued Promise jobs (microtasks) until none is left, as a browser does after
+    /// each task, or until the deadline passes. A job's exception is dropped, as the browser
+    /// only logs an unhandled rejection.
+    fn run_microtasks(&self) {
+        if !self.runtime.is_job_pending() || self.interrupted.get() {
+            return;
+        }
+        self.context.with(|ctx| {
+            // Each failing job returns here; the queue goes on after it.
+            while ctx.drain_jobs().is_err() {
+                if self.interrupted.get() {
+                    return;
+                }
+            }
+        });
     }
 
     /// Runs `f` in the context with the deadline `limit` from now, and classifies the result.
@@ -158,7 +261,9 @@ impl Engine {
         f: impl for<'js> FnOnce(&Ctx<'js>) -> rquickjs::Result<Value<'js>>,
     ) -> (Outcome, Option<String>) {
         self.interrupted.set(false);
-        self.deadline.set(Instant::now().checked_add(limit));
+        let at = Instant::now().checked_add(limit);
+        self.deadline.set(at);
+        self.budget.set_deadline(at);
         let r = self.context.with(|ctx| match f(&ctx) {
             Ok(v) => (Outcome::Clean, value_result(&v)),
             Err(rquickjs::Error::Exception) => {
@@ -183,7 +288,12 @@ impl Engine {
                 None,
             ),
         });
+        self.run_microtasks();
         self.deadline.set(None);
+        self.budget.set_deadline(None);
+        if self.interrupted.get() {
+            return (Outcome::TimedOut, None);
+        }
         r
     }
 

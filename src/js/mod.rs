@@ -19,7 +19,16 @@
 //!   frame runs as usual, and a clean frame clears it;
 //! - a call longer than [`JsOptions::frame_limit`] (4.1 s, the site's) is interrupted, and the
 //!   dweet is paused for good with the site's message [`TIMED_OUT`]: later frames do not call
-//!   `u`;
+//!   `u`. A native call past the limit (a huge `fillText`, a chain of blurs) stops drawing at
+//!   the deadline, and the call times out the same way;
+//! - Promise jobs (microtasks) run after each call of `u` and each event dispatch, within the
+//!   same deadline;
+//! - the engine's heap and the canvas share one memory budget ([`JsOptions::memory`],
+//!   [`crate::budget`]): a request over it fails as in a browser (an out-of-memory
+//!   `RangeError`/`InternalError`, or nothing drawn) and is reported ([`JsDweet::last_refusal`]);
+//! - `Date` and `performance.now()` run on the frame clock: `Date.now()` is
+//!   [`DATE_EPOCH_MS`] + 1000 t, in UTC, so reruns are byte-identical (the site leaves both on
+//!   the visitor's wall clock);
 //! - browser APIs this runtime lacks (gradients, text, shadows, `document`, `Image`, ...) are
 //!   stubs that record their name ([`JsDweet::missing_apis`]) and throw a `MissingApiError`.
 //!
@@ -34,11 +43,16 @@ pub mod native;
 pub use engine::PRELUDE_JS;
 pub use error::{JsError, JsErrorKind};
 
+use crate::budget::{Budget, Refusal};
 use crate::canvas::Context;
 use crate::dweet::{Dweet, PointerEvent, PointerKind};
+use std::sync::Arc;
 use engine::{Engine, Outcome, PointerProps};
 use host::HostRef;
 use std::time::{Duration, Instant};
+
+/// `Date.now()` at `t = 0`: 2024-01-02T00:00:00Z, the day the site's runner page last changed.
+pub const DATE_EPOCH_MS: f64 = 1_704_153_600_000.0;
 
 /// The site's message for a frame over the time limit.
 pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
@@ -50,6 +64,9 @@ pub struct JsOptions {
     pub seed: u32,
     /// The longest a call of `u` may run before it is interrupted. Default: the site's 4.1 s.
     pub frame_limit: Duration,
+    /// The dweet's memory budget in bytes, for its JavaScript heap and its canvas together
+    /// ([`crate::budget`]). Default [`crate::budget::DEFAULT_MEMORY`].
+    pub memory: usize,
 }
 
 impl Default for JsOptions {
@@ -57,6 +74,7 @@ impl Default for JsOptions {
         JsOptions {
             seed: 0,
             frame_limit: crate::runner::FRAME_LIMIT,
+            memory: crate::budget::DEFAULT_MEMORY,
         }
     }
 }
@@ -74,6 +92,8 @@ pub struct JsDweet {
     timed_out: bool,
     started: Instant,
     last_pointer: Option<(f64, f64)>,
+    budget: Arc<Budget>,
+    last_refusal: Option<Refusal>,
 }
 
 impl JsDweet {
@@ -81,7 +101,8 @@ impl JsDweet {
     /// reported on every frame, as the site does.
     pub fn new(code: &str, opts: JsOptions) -> anyhow::Result<JsDweet> {
         let host = host::Host::new_ref();
-        let engine = Engine::new(&host, opts.seed)?;
+        let budget = Budget::new(opts.memory);
+        let engine = Engine::new(&host, opts.seed, &budget)?;
         Ok(JsDweet {
             code: code.to_string(),
             opts,
@@ -93,7 +114,20 @@ impl JsDweet {
             timed_out: false,
             started: Instant::now(),
             last_pointer: None,
+            budget,
+            last_refusal: None,
         })
+    }
+
+    /// The memory budget the dweet's engine and canvas share.
+    pub fn budget(&self) -> &Arc<Budget> {
+        &self.budget
+    }
+
+    /// What the budget refused during the last frame (or event): buffers not allocated, a
+    /// draw stopped at the deadline. `None` when nothing was.
+    pub fn last_refusal(&self) -> Option<&Refusal> {
+        self.last_refusal.as_ref()
     }
 
     /// The last frame's error; `None` after a clean frame.
@@ -132,6 +166,7 @@ impl JsDweet {
                 Some(JsError::new(JsErrorKind::Timeout, TIMED_OUT))
             }
             Outcome::Threw { message, missing } => {
+                let message = crate::output::message(&message);
                 let kind = if self.syntax_error.is_some() {
                     JsErrorKind::Syntax
                 } else if missing || missing_now {
@@ -190,6 +225,8 @@ impl JsDweet {
             PointerKind::Up if ev.button == 0 => &["pointerup", "mouseup", "click"],
             PointerKind::Up => &["pointerup", "mouseup"],
         };
+        x.set_budget(Some(self.budget.clone()));
+        let started = Instant::now();
         let (host, engine, limit) = (self.host.clone(), &self.engine, self.opts.frame_limit);
         let outcome = host::with_canvas(&host, x, || {
             for ty in types {
@@ -199,6 +236,8 @@ impl JsDweet {
             }
             Outcome::Clean
         });
+        let outcome = over_limit(outcome, started, limit);
+        self.last_refusal = self.budget.take_refusal();
         if outcome == Outcome::TimedOut {
             self.last_error = self.classify(outcome);
         } else {
@@ -212,7 +251,9 @@ impl Dweet for JsDweet {
         if self.timed_out {
             return; // paused, as the site pauses a dweet that timed out
         }
+        x.set_budget(Some(self.budget.clone()));
         let host = self.host.clone();
+        let started = Instant::now();
         let outcome = host::with_canvas(&host, x, || {
             if !self.ensure_compiled() {
                 return None;
@@ -222,7 +263,9 @@ impl Dweet for JsDweet {
                     .step(t, x_frame(&self.host), self.opts.frame_limit),
             )
         });
+        self.last_refusal = self.budget.take_refusal();
         if let Some(o) = outcome {
+            let o = over_limit(o, started, self.opts.frame_limit);
             self.last_error = self.classify(o);
         }
     }
@@ -233,6 +276,17 @@ impl Dweet for JsDweet {
 
     fn pointer(&mut self, ev: &PointerEvent, x: &mut Context) {
         self.pointer_event(ev, x);
+    }
+}
+
+/// A call that ran past the limit without being interrupted (a long native call: the engine
+/// polls its deadline only while JavaScript runs) times out all the same, as the site's loop
+/// buster pauses a dweet whose frame ran over 4.1 s.
+fn over_limit(o: Outcome, started: Instant, limit: Duration) -> Outcome {
+    if started.elapsed() > limit {
+        Outcome::TimedOut
+    } else {
+        o
     }
 }
 

@@ -220,25 +220,19 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
         )?;
     }
     {
+        // The ImageData's buffer is allocated by the dweet's JavaScript (context.js), so that
+        // it counts against the memory budget; this fills it.
         let h = host.clone();
         n.set(
             "getImageData",
             Function::new(
                 ctx.clone(),
-                move |ctx: Ctx<'js>,
-                      sx: f64,
-                      sy: f64,
-                      sw: f64,
-                      sh: f64|
-                      -> Result<Option<TypedArray<'js, U8Clamped>>> {
-                    let img = h.borrow().x.get_image_data(sx, sy, sw, sh);
-                    match img {
-                        None => Ok(None),
-                        Some(img) => {
-                            let data: Vec<U8Clamped> =
-                                img.data.into_iter().map(U8Clamped).collect();
-                            Ok(Some(TypedArray::new(ctx, data)?))
-                        }
+                move |data: TypedArray<'js, U8Clamped>, sx: f64, sy: f64, sw: f64, sh: f64| {
+                    if let Some(raw) = data.as_raw() {
+                        // SAFETY: the buffer is live (we hold `data`) and no JavaScript runs
+                        // while the slice exists.
+                        let out = unsafe { &mut *raw.as_ptr() };
+                        h.borrow().x.get_image_data_into(sx, sy, sw, sh, out);
                     }
                 },
             )?,
@@ -250,7 +244,8 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             "putImageData",
             Function::new(
                 ctx.clone(),
-                move |data: TypedArray<'js, U8Clamped>, w: u32, hh: u32, dx: f64, dy: f64| {
+                move |data: TypedArray<'js, U8Clamped>, w: f64, hh: f64, dx: f64, dy: f64| {
+                    let (w, hh) = (w as u32, hh as u32);
                     // SAFETY: the bytes are copied out at once, before any JavaScript runs
                     // again, as `as_bytes` requires; a detached buffer gives `None`.
                     let bytes = unsafe { data.as_bytes() }.map(<[u8]>::to_vec);

@@ -126,7 +126,7 @@
     var ops;
     if (arg === undefined) ops = [];
     else if (opsOf.has(arg)) ops = opsOf.get(arg).slice();
-    else ops = N.svgOps(String(arg));
+    else ops = N.svgOps(H.text(arg));
     opsOf.set(this, ops);
   }
   function own(p) {

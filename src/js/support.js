@@ -93,9 +93,9 @@
   function makeStyle(N) {
     var values = Object.create(null);
     var target = {
-      setProperty: function (k, v) { N.styleSet(String(k), String(v)); values[String(k)] = String(v); },
+      setProperty: function (k, v) { N.styleSet(text(k), text(v)); values[String(k)] = String(v); },
       getPropertyValue: function (k) { return values[String(k)] || ""; },
-      removeProperty: function (k) { var v = values[String(k)] || ""; delete values[String(k)]; N.styleSet(String(k), ""); return v; },
+      removeProperty: function (k) { var v = values[String(k)] || ""; delete values[String(k)]; N.styleSet(text(k), ""); return v; },
     };
     function setText(css) {
       values = Object.create(null);
@@ -114,10 +114,10 @@
       },
       set: function (t, k, v) {
         if (typeof k !== "string") return true;
-        if (k === "cssText") { setText(String(v)); return true; }
+        if (k === "cssText") { setText(text(v)); return true; }
         var p = kebab(k);
         values[p] = String(v);
-        N.styleSet(p, String(v));
+        N.styleSet(text(p), text(v));
         return true;
       },
     });

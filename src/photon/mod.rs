@@ -557,7 +557,7 @@ pub fn si(v: f64) -> String {
 pub fn build(settings: &Settings) -> Result<Box<dyn Dweet>> {
     let d = PhotonDweet::new(Config::from_settings(settings)?)?;
     if let Some(note) = &d.map_note {
-        eprintln!("photon: {note}");
+        crate::output::err_line(&format!("photon: {note}"));
     }
     Ok(Box::new(d))
 }

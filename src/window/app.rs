@@ -180,7 +180,7 @@ impl App {
         let Some(view) = &mut self.view else { return };
         let was_hidden = view.size.is_none();
         if let Err(e) = view.resize(size) {
-            eprintln!("dweet: {e:#}");
+            crate::output::err_line(&format!("dweet: {e:#}"));
         }
         if was_hidden && view.size.is_some() {
             self.session.reset_pacing(); // back from a minimise: time away is not owed

@@ -113,7 +113,7 @@ impl Session {
         if self.queue.len() >= MAX_QUEUED {
             self.dropped_keys += 1;
             if one_or_power_of_ten(self.dropped_keys) {
-                eprintln!("dweet: too many keys queued; {} dropped", self.dropped_keys);
+                crate::output::err_line(&format!("dweet: too many keys queued; {} dropped", self.dropped_keys));
             }
             return;
         }
@@ -193,10 +193,10 @@ impl Session {
             }
             Action::Screenshot => {
                 match self.screenshot() {
-                    Ok(path) => println!("{}", path.display()),
+                    Ok(path) => crate::output::out_line(&path.display().to_string()),
                     Err(e) => {
                         let msg = format!("screenshot failed: {e:#}");
-                        eprintln!("dweet: {msg}");
+                        crate::output::err_line(&format!("dweet: {msg}"));
                         self.error = Some(msg);
                     }
                 }
@@ -239,20 +239,26 @@ impl Session {
         match &r.error {
             Some(e) => {
                 if let Some(line) = self.runner.errors.record(e) {
-                    eprintln!("dweet: {} frame {}: {line}", self.name, r.n);
+                    crate::output::err_line(&format!("dweet: {} frame {}: {line}", self.name, r.n));
                     self.error_lines += 1;
                 }
                 self.error = Some(e.clone());
             }
             None => self.error = None,
         }
+        if let Some(f) = &r.refused {
+            if let Some(line) = self.runner.errors.record(&f.first) {
+                crate::output::err_line(&format!("dweet: {} frame {}: {line}", self.name, r.n));
+                self.error_lines += 1;
+            }
+        }
         if r.over_limit {
-            eprintln!(
+            crate::output::err_line(&format!(
                 "dweet: {} frame {} took {:.1} s, over dwitter's 4.1 s frame limit: {TIMED_OUT}",
                 self.name,
                 r.n,
                 r.elapsed.as_secs_f64()
-            );
+            ));
             self.paused = true;
             self.timed_out = true;
         }
@@ -538,6 +544,8 @@ mod tests {
             elapsed: Duration::from_millis(4200),
             error: None,
             over_limit: true,
+            refused: None,
+            skipped: false,
         });
         assert!(s.paused());
         assert!(

@@ -62,6 +62,7 @@ pub fn format_title(i: &TitleInfo) -> String {
 
 /// A message as one line of at most [`MAX_MESSAGE_CHARS`] characters.
 pub fn one_line(s: &str) -> String {
+    let s = crate::output::shorten(s, 4 * MAX_MESSAGE_CHARS);
     let flat: String = s
         .split_whitespace()
         .collect::<Vec<_>>()
