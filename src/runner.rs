@@ -115,7 +115,8 @@ struct Form {
 impl ErrorLog {
     /// Records one error; returns what to print, if anything.
     pub fn record(&mut self, msg: &str) -> Option<String> {
-        let msg = &*crate::output::shorten(msg, crate::output::MAX_MESSAGE);
+        // With room for the `… (N more characters)` of a message shortened before.
+        let msg = &*crate::output::shorten(msg, crate::output::MAX_MESSAGE + 64);
         self.total += 1;
         let key = form_of(msg);
         if let Some(f) = self.forms.get_mut(&key) {

@@ -192,13 +192,8 @@
     // Chrome's limit and message for a buffer it cannot make. The buffer is made here, in the
     // engine's heap, so that it counts against the dweet's memory budget.
     var oom = "Failed to execute 'getImageData' on '" + ctxName + "': Out of memory at ImageData creation";
-    if (w * h > 268435456) throw new RangeError(oom);
-    var data;
-    try {
-      data = new Uint8ClampedArray(w * h * 4);
-    } catch (e) {
-      throw new RangeError(oom);
-    }
+    if (w * h > 268435456 || w * h * 4 + 65536 > N.memoryLeft()) throw new RangeError(oom);
+    var data = new Uint8ClampedArray(w * h * 4);
     N.getImageData(data, sx, sy, sw, sh);
     return H.wrapImageData(data, w, h);
   });

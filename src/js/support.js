@@ -67,7 +67,8 @@
         w = a >>> 0; h = b >>> 0;
         if (w === 0) throw domError("IndexSizeError", "Failed to construct 'ImageData': The source width is zero or not a number.");
         if (h === 0) throw domError("IndexSizeError", "Failed to construct 'ImageData': The source height is zero or not a number.");
-        if (w * h > 268435456) throw new RangeError("Out of memory at ImageData creation");
+        if (w * h > 268435456 || w * h * 4 + 65536 > N.memoryLeft())
+          throw new RangeError("Failed to construct 'ImageData': Out of memory at ImageData creation");
         data = new Uint8ClampedArray(w * h * 4);
       }
       fix(this, data, w, h);
