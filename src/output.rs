@@ -1,12 +1,10 @@
-//! Text the host keeps or shows on a dweet's behalf: shortened to a stated length, and written
-//! so that a closed or full stream never panics.
+//! Text the host keeps or shows on a dweet's behalf, shortened to a stated length.
 //!
 //! A dweet controls its error messages (`throw 'x'.repeat(1e8)`), so every message is cut to
 //! [`MAX_MESSAGE`] characters before it is stored, printed or put in a window title, with
 //! `… (N more characters)` saying how much was left out.
 
 use std::borrow::Cow;
-use std::io::Write;
 
 /// The longest message, in characters, the host stores or prints whole.
 pub const MAX_MESSAGE: usize = 2000;
@@ -25,23 +23,6 @@ pub fn shorten(s: &str, max: usize) -> Cow<'_, str> {
 /// [`shorten`] to [`MAX_MESSAGE`], owned.
 pub fn message(s: &str) -> String {
     shorten(s, MAX_MESSAGE).into_owned()
-}
-
-/// Writes one line to stderr; a failed write (a closed or full stream) is ignored, as there is
-/// nowhere left to report it.
-pub fn err_line(line: &str) {
-    let mut e = std::io::stderr().lock();
-    let _ = e.write_all(line.as_bytes());
-    let _ = e.write_all(b"\n");
-    let _ = e.flush();
-}
-
-/// Writes one line to stdout; a failed write is ignored (a closed pipe: nobody reads).
-pub fn out_line(line: &str) {
-    let mut o = std::io::stdout().lock();
-    let _ = o.write_all(line.as_bytes());
-    let _ = o.write_all(b"\n");
-    let _ = o.flush();
 }
 
 #[cfg(test)]

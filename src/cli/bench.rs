@@ -1,10 +1,10 @@
-//! `dweet bench photon`: the photon dweet's speed on this machine (see [`crate::photon::bench`]).
+//! `dweet bench photon`: the photon dweet's speed on this machine (see [`dweet::photon::bench`]).
 //! Prints a short table, or `--json` with every figure and sample.
 
-use crate::photon::bench::{self, BenchConfig, BenchResult};
-use crate::photon::models::ModelKind;
 use anyhow::{bail, Context as _, Result};
 use clap::Args as ClapArgs;
+use dweet::photon::bench::{self, BenchConfig, BenchResult};
+use dweet::photon::models::ModelKind;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -46,7 +46,7 @@ impl BenchArgs {
             );
         }
         // The scale checked as the dweet checks it, with its whole message.
-        crate::photon::Config::from_settings(&crate::Settings::new().with("scale", self.scale))?;
+        dweet::photon::Config::from_settings(&dweet::Settings::new().with("scale", self.scale))?;
         Ok(BenchConfig {
             model: ModelKind::parse(&self.model).context("--model")?,
             seconds: self.seconds,
@@ -82,7 +82,7 @@ pub fn with_progress<R>(seconds: f64, f: impl FnOnce() -> R) -> R {
         let len = (seconds * 1000.0).ceil().max(1.0) as u64;
         std::thread::spawn(move || {
             let started = std::time::Instant::now();
-            let mut p = crate::progress::Progress::new(len, "bench photon (ms of tracing)");
+            let mut p = crate::cli::progress::Progress::new(len, "bench photon (ms of tracing)");
             while !done.load(Ordering::Relaxed) {
                 p.set((started.elapsed().as_millis() as u64).min(len));
                 std::thread::sleep(std::time::Duration::from_millis(100));
@@ -98,7 +98,7 @@ pub fn with_progress<R>(seconds: f64, f: impl FnOnce() -> R) -> R {
 
 /// The table `dweet bench photon` prints.
 pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()> {
-    use crate::photon::si;
+    use dweet::photon::si;
     writeln!(
         out,
         "model {}  kernel {}  threads {}  scale {}  medians of {} repeats  ({})",

@@ -6,8 +6,8 @@
 //! result. Each outcome is passed to `on_outcome` as soon as it arrives (written to
 //! `--results` as a JSON line, so a killed run keeps what it finished).
 
-use crate::js::corpus::{self, Entry, Outcome};
-use crate::js::JsOptions;
+use dweet::js::corpus::{self, Entry, Outcome};
+use dweet::js::JsOptions;
 use anyhow::{Context as _, Result};
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};

@@ -77,16 +77,16 @@ pub fn read_limited(r: impl Read, what: &str) -> Result<String> {
 
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(feature = "js")]
-pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
+pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
     let Some(src) = source(f)? else {
         return Ok(None);
     };
-    let opts = crate::js::JsOptions {
+    let opts = dweet::js::JsOptions {
         seed: f.seed.unwrap_or(0),
-        memory: f.memory.unwrap_or(crate::budget::DEFAULT_MEMORY),
+        memory: f.memory.unwrap_or(dweet::budget::DEFAULT_MEMORY),
         ..Default::default()
     };
-    let d = crate::js::JsDweet::new(&src.code, opts)?;
+    let d = dweet::js::JsDweet::new(&src.code, opts)?;
     Ok(Some((
         src.name.clone(),
         Box::new(Reporting {
@@ -100,7 +100,7 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
 
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(not(feature = "js"))]
-pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
+pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
     if f.given() {
         anyhow::bail!("this build cannot run JavaScript (built without the `js` feature); rebuild with `cargo build --features js`");
     }
@@ -108,12 +108,12 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
 }
 
 /// A JavaScript dweet that prints its errors to stderr, each kind once and then at 10, 100, ...
-/// repeats ([`crate::runner::ErrorLog`]).
+/// repeats ([`dweet::ErrorLog`]).
 #[cfg(feature = "js")]
 struct Reporting {
     name: String,
-    inner: crate::js::JsDweet,
-    log: crate::runner::ErrorLog,
+    inner: dweet::js::JsDweet,
+    log: dweet::ErrorLog,
     n: u64,
 }
 
@@ -127,8 +127,8 @@ impl std::fmt::Debug for Reporting {
 }
 
 #[cfg(feature = "js")]
-impl crate::Dweet for Reporting {
-    fn frame(&mut self, t: f64, x: &mut crate::Context) {
+impl dweet::Dweet for Reporting {
+    fn frame(&mut self, t: f64, x: &mut dweet::Context) {
         let paused = self.inner.timed_out();
         self.inner.frame(t, x);
         if !paused {
@@ -139,7 +139,7 @@ impl crate::Dweet for Reporting {
                     String::new()
                 };
                 if let Some(line) = self.log.record(&format!("{}{more}", r.first)) {
-                    crate::output::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
+                    crate::cli::say::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
                 }
             }
             if let Some(e) = self.inner.last_error() {
@@ -149,7 +149,7 @@ impl crate::Dweet for Reporting {
                     e.message.clone()
                 };
                 if let Some(line) = self.log.record(&text) {
-                    crate::output::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
+                    crate::cli::say::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
                 }
             }
         }
@@ -160,7 +160,7 @@ impl crate::Dweet for Reporting {
         self.inner.status()
     }
 
-    fn pointer(&mut self, ev: &crate::PointerEvent, x: &mut crate::Context) {
+    fn pointer(&mut self, ev: &dweet::PointerEvent, x: &mut dweet::Context) {
         self.inner.pointer(ev, x);
     }
 }

@@ -6,10 +6,10 @@
 /// Installs the handler once; if another handler is already installed, leaves it.
 pub fn install() {
     let _ = ctrlc::set_handler(|| {
-        for p in crate::capture::partial_files() {
+        for p in dweet::partial_files() {
             let _ = std::fs::remove_file(p);
         }
-        crate::output::err_line("dweet: interrupted");
+        crate::cli::say::err_line("dweet: interrupted");
         std::process::exit(130);
     });
 }

@@ -1,7 +1,7 @@
 //! Real dweets: their JavaScript run in an embedded QuickJS-NG engine (rquickjs), drawing on
 //! the same [`Context`] as the Rust ports. Behind the cargo feature `js`.
 //!
-//! [`JsDweet`] runs a dweet as dwitter.net's page does (`/work/shared/dwitter-runtime.md`):
+//! [`JsDweet`] runs a dweet as dwitter.net's page does (docs/javascript.md):
 //! - the body is compiled as the site's `newCode(code)` does it (dweet.html, lionleaf/dwitter
 //!   master): `eval("function u(t) {\n"+code+"\n}")`, a direct sloppy eval inside a function,
 //!   whose result becomes the global `u`. So `u` inside the body is that function's local
@@ -29,8 +29,9 @@
 //! - `Date` and `performance.now()` run on the frame clock: `Date.now()` is
 //!   [`DATE_EPOCH_MS`] + 1000 t, in UTC, so reruns are byte-identical (the site leaves both on
 //!   the visitor's wall clock);
-//! - browser APIs this runtime lacks (gradients, text, shadows, `document`, `Image`, ...) are
-//!   stubs that record their name ([`JsDweet::missing_apis`]) and throw a `MissingApiError`.
+//! - browser APIs this runtime lacks (gradients, patterns, `DOMMatrix`, `AudioContext`,
+//!   `document`, `Image`, ...) are stubs that record their name ([`JsDweet::missing_apis`]) and
+//!   throw a `MissingApiError`. Text, shadows, filters, Path2D, clipping and dashes are bound.
 //!
 //! Nothing a dweet does can panic the host: every failure is a [`JsError`].
 
@@ -40,12 +41,13 @@ mod error;
 mod host;
 pub mod native;
 
+pub use crate::runner::TIMED_OUT;
 pub use engine::PRELUDE_JS;
 pub use error::{JsError, JsErrorKind};
 
 use crate::budget::{Budget, Refusal};
 use crate::canvas::Context;
-use crate::dweet::{Dweet, PointerEvent, PointerKind};
+use crate::program::{Dweet, PointerEvent, PointerKind};
 use std::sync::Arc;
 use engine::{Engine, Outcome, PointerProps};
 use host::HostRef;
@@ -53,9 +55,6 @@ use std::time::{Duration, Instant};
 
 /// `Date.now()` at `t = 0`: 2024-01-02T00:00:00Z, the day the site's runner page last changed.
 pub const DATE_EPOCH_MS: f64 = 1_704_153_600_000.0;
-
-/// The site's message for a frame over the time limit.
-pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
 
 /// How to run a JavaScript dweet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

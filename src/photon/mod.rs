@@ -41,7 +41,7 @@ pub mod scene;
 pub mod tone;
 
 use crate::canvas::Context;
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use crate::settings::Settings;
 use anyhow::{bail, Context as _, Result};
 use camera::CameraTable;
@@ -557,7 +557,8 @@ pub fn si(v: f64) -> String {
 pub fn build(settings: &Settings) -> Result<Box<dyn Dweet>> {
     let d = PhotonDweet::new(Config::from_settings(settings)?)?;
     if let Some(note) = &d.map_note {
-        crate::output::err_line(&format!("photon: {note}"));
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), "photon: {note}");
     }
     Ok(Box::new(d))
 }
