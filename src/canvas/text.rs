@@ -352,6 +352,8 @@ impl Context {
         let seen = self.text_view();
         let m = self.state.transform;
         let mut outlines = self.admit(0, String::new)?;
+        // The last glyph's bounds: long text repeats glyphs.
+        let mut last_box = None;
         for (i, g) in line.glyphs.iter().enumerate() {
             if i % 1024 == 1023 {
                 if self.past_deadline() {
@@ -370,8 +372,15 @@ impl Context {
             // A glyph whose box lies outside every pixel it could reach (with stroke, shadow
             // and filter) is left out: the pixels are the same, and long text costs what
             // shows of it.
-            if let (Some(view), Some(b)) = (seen, g.face.id.face().face.glyph_bounding_box(g.glyph))
-            {
+            let b = match last_box {
+                Some((id, glyph, b)) if id == g.face.id && glyph == g.glyph => b,
+                _ => {
+                    let b = g.face.id.face().face.glyph_bounding_box(g.glyph);
+                    last_box = Some((g.face.id, g.glyph, b));
+                    b
+                }
+            };
+            if let (Some(view), Some(b)) = (seen, b) {
                 let (sx, sy) = (g.scale * condense, g.scale);
                 let skew = if g.face.fake_italic { FAKE_ITALIC_SKEW } else { 0.0 };
                 let mut bx = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
