@@ -80,12 +80,12 @@ impl Context {
     /// black outside the canvas.
     fn read_pixels(&self, x0: i64, y0: i64, w: u64, h: u64, data: &mut [u8]) {
         if let Some(p) = self.pixmap() {
-            for j in 0..h as i64 {
-                for i in 0..w as i64 {
+            // Only the part of the box on the canvas: a 16384-square box costs its overlap.
+            let (i0, i1) = ((-x0).max(0), (p.width() as i64 - x0).min(w as i64));
+            let (j0, j1) = ((-y0).max(0), (p.height() as i64 - y0).min(h as i64));
+            for j in j0..j1 {
+                for i in i0..i1 {
                     let (px, py) = (x0 + i, y0 + j);
-                    if px < 0 || py < 0 || px >= p.width() as i64 || py >= p.height() as i64 {
-                        continue;
-                    }
                     let c = p
                         .pixel(px as u32, py as u32)
                         .expect("in bounds")
