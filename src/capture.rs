@@ -61,6 +61,11 @@ pub fn capture(
     let mut wanted: Vec<u64> = frames.to_vec();
     wanted.sort_unstable();
     wanted.dedup();
+    // What a killed run (SIGKILL, a power cut) left half-written of these frames.
+    for &n in &wanted {
+        let p = out_dir.join(frame_file_name(name, n));
+        let _ = std::fs::remove_file(p.with_extension("png.partial"));
+    }
     let mut written = Vec::new();
     let mut errors = Vec::new();
     for &n in &wanted {
@@ -72,9 +77,17 @@ pub fn capture(
             if let Some(e) = &r.error {
                 errors.push((r.n, e.clone()));
             }
+            if let Some(f) = &r.refused {
+                let more = if f.count > 1 {
+                    format!(" ({} requests refused in this frame)", f.count)
+                } else {
+                    String::new()
+                };
+                errors.push((r.n, format!("{}{more}", f.first)));
+            }
             if r.over_limit {
                 let secs = r.elapsed.as_secs_f64();
-                errors.push((r.n, format!("the call took {secs:.1} s, over dwitter's 4.1 s frame limit (the site would pause the dweet)")));
+                errors.push((r.n, format!("the call took {secs:.1} s, over dwitter's 4.1 s frame limit: the dweet is paused, as the site pauses it (u is no longer called)")));
             }
         });
         for (fe, e) in errors.drain(..) {

@@ -26,6 +26,7 @@
 //! The library never prints: long runs report [`Event`]s to a callback.
 #![warn(missing_docs, missing_debug_implementations)]
 
+pub mod budget;
 mod atomic_write;
 mod canvas;
 mod capture;
@@ -39,6 +40,7 @@ pub mod js;
 pub mod jsmath;
 mod jsnum;
 pub mod metrics;
+pub mod output;
 pub mod photon;
 mod program;
 pub mod registry;
@@ -55,7 +57,7 @@ pub mod window;
 #[path = "../dweets/mod.rs"]
 pub mod dweets;
 
-pub use atomic_write::write_atomic;
+pub use atomic_write::{partial_files, write_atomic};
 pub use canvas::state::Matrix;
 pub use canvas::{
     CanvasFilter, CanvasStyle, CompositeOp, Context, DrawState, FillRule, Filter, ImageData,

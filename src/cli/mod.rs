@@ -12,7 +12,9 @@ pub mod corpus;
 pub mod js;
 pub mod plot;
 pub mod progress;
+pub mod say;
 pub mod show;
+pub mod signals;
 pub mod verify;
 
 use anyhow::{Context as _, Result};
@@ -24,6 +26,7 @@ use std::process::ExitCode;
 
 /// Entry point of the `dweet` binary.
 pub fn main() -> ExitCode {
+    signals::install();
     let args = Args::parse();
     match run(args) {
         Ok(code) => code,
@@ -31,7 +34,7 @@ pub fn main() -> ExitCode {
             if is_broken_pipe(&err) {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("dweet: {err:#}");
+            crate::cli::say::err_line(&format!("dweet: {err:#}"));
             ExitCode::from(2)
         }
     }
@@ -83,14 +86,24 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = dweet::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
-        Some(js) => js,
+        Some(js) => {
+            a.dweet.check_applies("JavaScript given with --js or --code")?;
+            js
+        }
         None => {
             let name = a.name.clone().unwrap_or_default();
+            registry::find(&name)?;
+            a.dweet.check_applies(&name)?;
             let dweet = registry::build(&name, &a.dweet.settings())?;
             (name, dweet)
         }
     };
     let mut runner = dweet::Runner::new(dweet);
+    if !a.js.given() {
+        if let Some(m) = a.js.memory {
+            runner.set_budget(Some(dweet::budget::Budget::new(m)));
+        }
+    }
     let mut shower = show::Shower::new(format!("capturing {name}"));
     let r = dweet::capture(&mut runner, &name, &frames, &a.out, a.raw, |e| {
         shower.show(e)
@@ -114,10 +127,15 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
     let on_event = move |e| shower.show(e);
     let r = match js::build(&a.js)? {
         Some((name, dweet)) => {
+            a.dweet.check_applies("JavaScript given with --js or --code")?;
             opts.name = name;
             dweet::window::run_dweet(dweet, &opts, on_event)
         }
-        None => dweet::window::run(opts.clone(), on_event),
+        None => {
+            registry::find(&a.name)?;
+            a.dweet.check_applies(&a.name)?;
+            dweet::window::run(opts.clone(), on_event)
+        }
     };
     match r {
         Err(e) if e.downcast_ref::<dweet::window::NoDisplay>().is_some() => {

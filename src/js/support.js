@@ -67,7 +67,8 @@
         w = a >>> 0; h = b >>> 0;
         if (w === 0) throw domError("IndexSizeError", "Failed to construct 'ImageData': The source width is zero or not a number.");
         if (h === 0) throw domError("IndexSizeError", "Failed to construct 'ImageData': The source height is zero or not a number.");
-        if (w * h > 268435456) throw new RangeError("Out of memory at ImageData creation");
+        if (w * h > 268435456 || w * h * 4 + 65536 > N.memoryLeft())
+          throw new RangeError("Failed to construct 'ImageData': Out of memory at ImageData creation");
         data = new Uint8ClampedArray(w * h * 4);
       }
       fix(this, data, w, h);
@@ -93,9 +94,9 @@
   function makeStyle(N) {
     var values = Object.create(null);
     var target = {
-      setProperty: function (k, v) { N.styleSet(String(k), String(v)); values[String(k)] = String(v); },
+      setProperty: function (k, v) { N.styleSet(text(k), text(v)); values[String(k)] = String(v); },
       getPropertyValue: function (k) { return values[String(k)] || ""; },
-      removeProperty: function (k) { var v = values[String(k)] || ""; delete values[String(k)]; N.styleSet(String(k), ""); return v; },
+      removeProperty: function (k) { var v = values[String(k)] || ""; delete values[String(k)]; N.styleSet(text(k), ""); return v; },
     };
     function setText(css) {
       values = Object.create(null);
@@ -114,10 +115,10 @@
       },
       set: function (t, k, v) {
         if (typeof k !== "string") return true;
-        if (k === "cssText") { setText(String(v)); return true; }
+        if (k === "cssText") { setText(text(v)); return true; }
         var p = kebab(k);
         values[p] = String(v);
-        N.styleSet(p, String(v));
+        N.styleSet(text(p), text(v));
         return true;
       },
     });

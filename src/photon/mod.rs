@@ -557,7 +557,8 @@ pub fn si(v: f64) -> String {
 pub fn build(settings: &Settings) -> Result<Box<dyn Dweet>> {
     let d = PhotonDweet::new(Config::from_settings(settings)?)?;
     if let Some(note) = &d.map_note {
-        eprintln!("photon: {note}");
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), "photon: {note}");
     }
     Ok(Box::new(d))
 }

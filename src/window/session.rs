@@ -253,6 +253,16 @@ impl Session {
             }
             None => self.error = None,
         }
+        if let Some(f) = &r.refused {
+            if let Some(line) = self.runner.errors.record(&f.first) {
+                self.events.push(Event::DweetError {
+                    name: self.name.clone(),
+                    frame: r.n,
+                    line,
+                });
+                self.error_lines += 1;
+            }
+        }
         if r.over_limit {
             self.events.push(Event::DweetError {
                 name: self.name.clone(),
@@ -555,6 +565,8 @@ mod tests {
             elapsed: Duration::from_millis(4200),
             error: None,
             over_limit: true,
+            refused: None,
+            skipped: false,
         });
         assert!(s.paused());
         assert!(

@@ -5,3 +5,5 @@ mod args;
 mod capture;
 mod module_docs;
 mod panics;
+#[cfg(feature = "js")]
+mod limits;

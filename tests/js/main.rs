@@ -16,6 +16,7 @@ mod effects;
 mod errors;
 mod jsmath_node;
 mod paths;
+mod props;
 mod semantics;
 mod site;
 mod verify;
