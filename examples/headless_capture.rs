@@ -21,7 +21,8 @@ fn main() -> anyhow::Result<()> {
         }
     };
     let mut runner = Runner::new(Box::new(spiral));
-    let paths = capture::capture(&mut runner, "spiral", &[60], "out".as_ref(), false, |_| {})?;
+    let opts = capture::CaptureOptions::new("spiral", &[60], "out");
+    let paths = capture::capture_with(&mut runner, &opts, |_| {})?;
     for p in paths {
         println!("{}", p.display());
     }

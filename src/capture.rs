@@ -81,17 +81,79 @@ pub fn frame_file_name(name: &str, n: u64) -> String {
     format!("{name}-{n:06}.png")
 }
 
+/// The file name of a raw (canvas bitmap) frame: `NAME-000090-raw.png`, so a raw capture into
+/// the same directory never overwrites the site-view PNGs.
+pub fn raw_frame_file_name(name: &str, n: u64) -> String {
+    format!("{name}-{n:06}-raw.png")
+}
+
+/// What [`capture_with`] writes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CaptureOptions {
+    /// The name files are saved under ([`frame_file_name`]).
+    pub name: String,
+    /// The frames to write (any order; duplicates are written once).
+    pub frames: Vec<u64>,
+    /// The directory, created if missing.
+    pub out_dir: PathBuf,
+    /// Write the canvas bitmap at its own size ([`raw_frame_file_name`]) instead of the site's
+    /// 1920x1080 view.
+    pub raw: bool,
+}
+
+impl CaptureOptions {
+    /// Site-view frames of `name` into `out_dir`.
+    pub fn new(name: &str, frames: &[u64], out_dir: impl Into<PathBuf>) -> Self {
+        CaptureOptions {
+            name: name.to_string(),
+            frames: frames.to_vec(),
+            out_dir: out_dir.into(),
+            raw: false,
+        }
+    }
+
+    /// The same, writing raw canvas bitmaps.
+    pub fn raw(mut self, raw: bool) -> Self {
+        self.raw = raw;
+        self
+    }
+
+    /// The path frame `n` is written to.
+    pub fn path_of(&self, n: u64) -> PathBuf {
+        self.out_dir.join(if self.raw {
+            raw_frame_file_name(&self.name, n)
+        } else {
+            frame_file_name(&self.name, n)
+        })
+    }
+}
+
 /// Runs `runner` from where it is through the largest of `frames`, writing each asked frame to
-/// `out_dir` as [`frame_file_name`]. Returns the paths written, in order. `on_written` is told
-/// each path as soon as it is written. Frames already passed are an error.
+/// `out_dir`. The positional form of [`capture_with`], kept for callers that use it.
 pub fn capture(
     runner: &mut Runner,
     name: &str,
     frames: &[u64],
     out_dir: &Path,
     raw: bool,
+    on_written: impl FnMut(&Path),
+) -> Result<Vec<PathBuf>> {
+    capture_with(
+        runner,
+        &CaptureOptions::new(name, frames, out_dir).raw(raw),
+        on_written,
+    )
+}
+
+/// Runs `runner` from where it is through the largest of `opts.frames`, writing each asked
+/// frame to [`CaptureOptions::path_of`]. Returns the paths written, in order. `on_written` is
+/// told each path as soon as it is written. Frames already passed are an error.
+pub fn capture_with(
+    runner: &mut Runner,
+    opts: &CaptureOptions,
     mut on_written: impl FnMut(&Path),
 ) -> Result<Vec<PathBuf>> {
+    let (name, frames, out_dir, raw) = (&opts.name, &opts.frames, &opts.out_dir, opts.raw);
     let Some(&last) = frames.iter().max() else {
         return Ok(Vec::new());
     };
@@ -125,7 +187,7 @@ pub fn capture(
             }
         }
         let png = frame_png(runner.context(), raw).with_context(|| format!("frame {n}"))?;
-        let path = out_dir.join(frame_file_name(name, n));
+        let path = opts.path_of(n);
         write_atomic(&path, &png)
             .with_context(|| format!("writing frame {n} to {}", path.display()))?;
         on_written(&path);
@@ -176,5 +238,8 @@ mod tests {
     #[test]
     fn names() {
         assert_eq!(frame_file_name("default", 90), "default-000090.png");
+        let o = CaptureOptions::new("d", &[3], "out");
+        assert_eq!(o.path_of(3), Path::new("out/d-000003.png"));
+        assert_eq!(o.raw(true).path_of(3), Path::new("out/d-000003-raw.png"));
     }
 }

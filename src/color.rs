@@ -9,22 +9,7 @@
 
 use std::fmt;
 
-/// JavaScript's ToInt32 (the `|0` and `~` operators): truncate toward zero, wrap modulo 2^32.
-///
-/// NaN and the infinities become 0.
-pub fn to_int32(v: f64) -> i32 {
-    if !v.is_finite() {
-        return 0;
-    }
-    let t = v.trunc();
-    let m = t.rem_euclid(4294967296.0);
-    (m as u64 as u32) as i32
-}
-
-/// JavaScript's ToUint32 (the `>>>` operator).
-pub fn to_uint32(v: f64) -> u32 {
-    to_int32(v) as u32
-}
+pub use crate::jsnum::{to_int32, to_uint32};
 
 /// JavaScript's `Number.prototype.toString()` for an f64: the shortest digits that round-trip,
 /// in plain notation for exponents from -7 to 20, exponential (`1e-7`, `1.5e+300`) outside it.

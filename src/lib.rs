@@ -29,10 +29,13 @@ pub mod dweet;
 #[cfg(feature = "js")]
 pub mod js;
 pub mod jsmath;
+pub mod jsnum;
 pub mod metrics;
 pub mod photon;
 pub mod plot;
+pub mod port;
 pub mod progress;
+pub mod record;
 pub mod registry;
 pub mod runner;
 pub mod settings;
@@ -41,11 +44,17 @@ pub mod verify;
 #[cfg(feature = "window")]
 pub mod window;
 
+/// The porting guide, `docs/porting.md`: its `rust` blocks run as doc tests.
+#[cfg(all(doctest, feature = "js"))]
+#[doc = include_str!("../docs/porting.md")]
+pub struct PortingGuide;
+
 #[path = "../dweets/mod.rs"]
 pub mod dweets;
 
 pub use canvas::Context;
 pub use color::{Color, RColor, R};
 pub use dweet::{Dweet, PointerEvent, PointerKind, C, S, T};
+pub use jsnum::{to_int32, to_uint32, JsRandom};
 pub use runner::Runner;
 pub use settings::Settings;

@@ -35,6 +35,18 @@ pub fn diff_bytes(a: &[u8], b: &[u8]) -> Option<Diff> {
     })
 }
 
+/// How many 4-byte pixels differ in any channel between two RGBA buffers (every pixel of the
+/// longer one when the lengths differ).
+pub fn differing_pixels(a: &[u8], b: &[u8]) -> u64 {
+    if a.len() != b.len() {
+        return (a.len().max(b.len()) / 4) as u64;
+    }
+    a.chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| p != q)
+        .count() as u64
+}
+
 /// Compares two pixmaps of the same size; `None` if the sizes differ.
 pub fn diff(a: &Pixmap, b: &Pixmap) -> Option<Diff> {
     if a.width() != b.width() || a.height() != b.height() {
@@ -57,5 +69,10 @@ mod tests {
         assert!((d.psnr - 10.0 * 400f64.log10()).abs() < 1e-9);
         assert_eq!(d.max_diff, 255);
         assert!(diff_bytes(&a, &b[..10]).is_none());
+        assert_eq!(differing_pixels(&a, &b), 1);
+        b[3] = 1;
+        b[9] = 1;
+        assert_eq!(differing_pixels(&a, &b), 2);
+        assert_eq!(differing_pixels(&a, &a), 0);
     }
 }

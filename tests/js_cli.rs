@@ -129,7 +129,7 @@ fn a_dweets_js_file_is_named_after_its_stem_and_errors_go_to_stderr() {
         None,
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(base.join("my_dweet-000002.png").exists());
+    assert!(base.join("my_dweet-000002-raw.png").exists());
     let err = stderr(&o);
     assert_eq!(
         err.lines().count(),

@@ -6,8 +6,15 @@ use dweet::registry;
 use std::process::Command;
 
 fn verify(name: &str, frames: &str) -> (bool, serde_json::Value) {
+    let mut args = vec!["verify", name, "--frames", frames, "--json"];
+    if name == "photon" {
+        // The photon port writes each column's ink in one pass and rounds a fractional bottom
+        // edge one level apart from Skia's rect coverage here and there (see the README): an
+        // explicit opt-out from "identical".
+        args.extend(["--min-psnr", "80"]);
+    }
     let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
-        .args(["verify", name, "--frames", frames, "--json"])
+        .args(&args)
         .output()
         .unwrap();
     let j: serde_json::Value = serde_json::from_slice(&o.stdout)
@@ -31,6 +38,10 @@ fn every_ported_dweet_verifies() {
         assert_eq!(checked.len(), frames.split(',').count(), "{}", e.name);
         for f in checked {
             assert_eq!(f["pass"], true, "{}: {f}", e.name);
+            if e.name != "photon" {
+                assert_eq!(f["differing_pixels"], 0, "{}: {f}", e.name);
+                assert_eq!(f["site"]["differing_pixels"], 0, "{}: {f}", e.name);
+            }
             if e.name == "photon" {
                 assert_eq!(f["map"]["differing"], 0, "{f}");
                 assert!(f["map"]["js_cells"].as_u64().unwrap() > 10_000, "{f}");
@@ -67,5 +78,122 @@ fn a_wrong_port_fails_and_bad_input_is_refused() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         let e = String::from_utf8_lossy(&o.stderr);
         assert_eq!(e.trim().lines().count(), 1, "{args:?}: {e}");
+    }
+}
+
+/// The off-by-one of issue 16: the loop body reads `j` before `j++<50` increments it, where the
+/// JavaScript's body sees it after. It scored 44-51 dB under the old 40 dB rule and passed.
+const OFF_BY_ONE_JS: &str = "c.width=1920;for(j=0;j++<50;)x.fillRect(j*30,500+S(t+j)*99,2,2)";
+
+fn off_by_one(wrong: bool) -> Box<dyn dweet::Dweet> {
+    Box::new(move |t: f64, x: &mut dweet::Context| {
+        x.set_canvas_width(1920.0);
+        let mut j = 0.0;
+        loop {
+            let before = j;
+            j += 1.0;
+            if before >= 50.0 {
+                break;
+            }
+            let k = if wrong { before } else { j };
+            x.fill_rect(k * 30.0, 500.0 + dweet::S(t + k) * 99.0, 2.0, 2.0);
+        }
+    })
+}
+
+#[test]
+fn a_deliberately_wrong_port_fails_through_the_library_call() {
+    use dweet::verify::{verify_dweet, VerifyOptions};
+    let opts = VerifyOptions {
+        frames: vec![0, 30],
+        ..Default::default()
+    };
+    let good = verify_dweet("good", off_by_one(false), OFF_BY_ONE_JS, &opts).unwrap();
+    assert!(good.passed(), "{good:#?}");
+    let bad = verify_dweet("bad", off_by_one(true), OFF_BY_ONE_JS, &opts).unwrap();
+    assert!(!bad.passed());
+    for f in &bad.frames {
+        assert!(!f.pass);
+        assert!(f.differing_pixels > 100, "{f:?}");
+        assert!(f.site.unwrap().differing_pixels > 100, "{f:?}");
+    }
+    // The old rule would have let it through: its PSNR is far above 40 dB.
+    assert!(bad.frames[0].psnr.unwrap() > 40.0, "{:?}", bad.frames[0]);
+    // As an explicit opt-out, a threshold still works.
+    let lax = VerifyOptions {
+        min_psnr: Some(40.0),
+        ..opts.clone()
+    };
+    assert!(verify_dweet("bad", off_by_one(true), OFF_BY_ONE_JS, &lax)
+        .unwrap()
+        .passed());
+}
+
+#[test]
+fn dropping_the_css_filter_fails_in_the_site_view() {
+    use dweet::verify::{verify_dweet, VerifyOptions};
+    let js = "c.style.filter='invert(1)';x.fillRect(0,0,99,99)";
+    let port = |_t: f64, x: &mut dweet::Context| x.fill_rect(0.0, 0.0, 99.0, 99.0);
+    let opts = VerifyOptions {
+        frames: vec![0],
+        ..Default::default()
+    };
+    let r = verify_dweet("nofilter", Box::new(port), js, &opts).unwrap();
+    let f = &r.frames[0];
+    assert_eq!(f.differing_pixels, 0, "the raw bitmaps agree");
+    assert!(!f.pass, "{f:?}");
+    assert_eq!(f.site.unwrap().differing_pixels, 1920 * 1080, "{f:?}");
+}
+
+#[test]
+fn the_cli_verifies_a_port_against_other_javascript_and_says_how_many_pixels() {
+    // `default`'s port against its own JavaScript with one bar missing.
+    let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
+        .args([
+            "verify",
+            "default",
+            "--frames",
+            "0",
+            "--code",
+            "c.width=1920;for(i=0;i<8;i++)x.fillRect(400+i*100+S(t)*300,400,50,200)",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("FAIL") && out.contains("10000"), "{out}");
+    assert!(out.contains("identical canvases required"), "{out}");
+}
+
+#[test]
+fn closed_pipes_exit_quietly() {
+    for (args, keep) in [
+        (vec!["verify", "default", "--frames", "0", "--json"], 0usize),
+        (
+            vec!["verify", "default", "--frames", "0,1,2", "--json"],
+            600,
+        ),
+        (vec!["list"], 10),
+        (vec!["list", "--json"], 0),
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dweet"))
+            .args(&args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdout = child.stdout.take().unwrap();
+        if keep > 0 {
+            let mut buf = vec![0u8; keep];
+            std::io::Read::read_exact(&mut stdout, &mut buf).unwrap();
+        }
+        drop(stdout); // the reader goes away, as `| head -c 600` or `| true` does
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{args:?}: {:?} {err}", o.status);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args:?}: {err}"
+        );
     }
 }

@@ -772,3 +772,73 @@ fn an_unreachable_x_server_is_the_same_one_line_error() {
     assert!(!stderr.contains(".rs:"), "no source locations: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// The frame number in a title (`... | frame 12 | ...`).
+fn title_frame(t: &str) -> Option<u64> {
+    t.split("| frame ").nth(1)?.split(' ').next()?.parse().ok()
+}
+
+/// The colour at the middle of the window, as the X server shows it.
+fn window_centre(live: &Live) -> u32 {
+    let (x, y, w, h) = live.geometry();
+    let screen = Screen::grab(&live.x);
+    screen.px[(y + h as usize / 2) * screen.width + x + w as usize / 2]
+}
+
+#[test]
+fn watch_reloads_the_saved_file_and_keeps_the_last_good_dweet_on_a_syntax_error() {
+    let _one_at_a_time = one_window_at_a_time();
+    let Some(x) = x_server() else { return };
+    let dir = TempDir::new("window-watch");
+    let file = dir.0.join("live.js");
+    std::fs::write(&file, "x.fillStyle='#f00';x.fillRect(0,0,2e3,2e3)").unwrap();
+    let f = file.to_str().unwrap();
+    let live = Live::start_titled(&x, &dir.0, &["run", "--js", f, "--watch"], "^dweet live");
+    let wait_colour = |want: u32, what: &str| {
+        wait_for(30, what, || (window_centre(&live) == want).then_some(()));
+    };
+    wait_colour(0xff0000, "the red first version");
+    // Saved as an editor does: a new file renamed over the old one.
+    let tmp = dir.0.join("live.js.swp");
+    std::fs::write(&tmp, "x.fillStyle='#00f';x.fillRect(0,0,2e3,2e3)").unwrap();
+    std::fs::rename(&tmp, &file).unwrap();
+    wait_colour(0x0000ff, "the blue second version after the save");
+    assert!(
+        live.title().contains("| frame "),
+        "{}",
+        live.title()
+    );
+    // A syntax error: the title says so, and the blue version keeps running.
+    std::fs::write(&file, "x.fillStyle='#0f0';x.fillRect(0,0,2e3,").unwrap();
+    wait_for(30, "the syntax error in the title", || {
+        live.title().contains("reload failed").then_some(())
+    });
+    let before = title_frame(&live.title()).unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    assert_eq!(window_centre(&live), 0x0000ff, "the last good version still shows");
+    assert!(title_frame(&live.title()).unwrap() > before, "and still runs");
+    // Fixed again: reloads, from frame 0.
+    std::fs::write(&file, "x.fillStyle='#0f0';x.fillRect(0,0,2e3,2e3)").unwrap();
+    wait_colour(0x00ff00, "the green fixed version");
+    // G records a GIF and prints its path; G again writes it.
+    live.keys(&["g"]);
+    std::thread::sleep(Duration::from_millis(600));
+    live.keys(&["g"]);
+    let gif = live.saved();
+    assert_eq!(gif.extension().unwrap(), "gif", "{gif:?}");
+    let mut dec = gif::DecodeOptions::new();
+    dec.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = dec.read_info(std::fs::File::open(&gif).unwrap()).unwrap();
+    let mut frames = 0;
+    while let Some(fr) = d.read_next_frame().unwrap() {
+        frames += 1;
+        let px = &fr.buffer[(fr.buffer.len() / 8) & !3..][..4];
+        assert!(px[1] > 200 && px[0] < 50, "a green frame: {px:?}");
+    }
+    assert!(frames >= 5, "{frames} frames in 0.6 s at 50 fps");
+    live.keys(&["q"]);
+    let (status, err) = live.exit(20);
+    assert!(status.success(), "{err}");
+    assert!(err.contains("not reloaded"), "the syntax error on stderr: {err}");
+    assert!(err.contains("reloaded, from frame 0"), "{err}");
+}

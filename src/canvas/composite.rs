@@ -133,6 +133,18 @@ impl CompositeOp {
         }
     }
 
+    /// True for `overlay` and `hard-light`, which must not run in tiny-skia's low-precision
+    /// pipeline: its u16 lanes compute both sides of a select and underflow in the one they
+    /// discard (`sa*da - 2*(sa-s)*(da-d)`), which wraps harmlessly in a release build but
+    /// panics in any debug build with overflow checks, including a dependent crate's, where
+    /// this crate's profile settings do not apply. The high-precision (f32) pipeline has no
+    /// such lane; images and layers already go through it (tiny-skia's pattern stages are
+    /// high-precision only). Tested from an outside crate's debug build in
+    /// `tests/outside_crate.rs`.
+    pub fn needs_hq_pipeline(self) -> bool {
+        matches!(self, CompositeOp::Overlay | CompositeOp::HardLight)
+    }
+
     /// True for the operations that also clear the canvas outside the shape.
     pub fn clears_outside(self) -> bool {
         use CompositeOp::*;
@@ -284,6 +296,7 @@ impl Context {
         let non_separable = blend::is_non_separable(op);
         if !op.clears_outside() && !non_separable {
             paint.blend_mode = op.blend_mode();
+            paint.force_hq_pipeline |= op.needs_hq_pipeline();
             draw(pixmap, path, &shape, &paint, transform, mask);
             return;
         }

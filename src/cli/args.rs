@@ -21,7 +21,8 @@ pub struct Args {
 pub enum Command {
     /// Run a dweet in a window at 60 Hz.
     ///
-    /// Keys: Space pause, Right step (paused), R restart, S screenshot, F/F11 fullscreen,
+    /// Keys: Space pause, Right step (paused), R restart, S screenshot, G record a GIF
+    /// (again to stop), F/F11 fullscreen,
     /// ] and [ double/halve the u calls per shown frame, Esc/Q quit.
     Run(RunArgs),
     /// Capture frames headless as PNGs.
@@ -50,10 +51,20 @@ pub enum Command {
     ///
     /// Exits 1 when a frame's PSNR is below --min-psnr. Example: dweet verify tangles
     Verify(crate::cli::verify::VerifyArgs),
+    /// Start a port: write dweets/NAME.rs from a dweet's JavaScript and register it.
+    ///
+    /// The port is a mechanical translation where one exists, else a skeleton with a comment
+    /// per statement. Example: dweet port bars --code 'for(i=9;i--;)x.fillRect(i*99,0,50,t*60)'
+    Port(crate::cli::port::PortArgs),
+    /// Record a dweet as an animated GIF or APNG (by the extension of --out).
+    ///
+    /// Example: dweet record default --seconds 3 --out bars.gif
+    Record(crate::cli::record::RecordArgs),
 }
 
 /// A dweet's JavaScript instead of a registered dweet (needs the `js` feature).
 #[derive(Debug, Clone, Default, ClapArgs)]
+#[group(id = "js_source", multiple = true)]
 pub struct JsFlags {
     /// Run dwitter JavaScript (the body of u(t)) from FILE, or from stdin with `-`.
     #[arg(long, value_name = "FILE", conflicts_with = "code")]
@@ -135,6 +146,13 @@ pub struct RunArgs {
     /// Start paused (Right arrow steps, Space resumes).
     #[arg(long)]
     pub paused: bool,
+    /// With --js FILE: reload the dweet each time FILE is saved, from frame 0; a syntax error
+    /// shows in the title and on stderr and the last good version keeps running.
+    #[arg(long, requires = "js")]
+    pub watch: bool,
+    /// Width of the GIFs G records in the window.
+    #[arg(long, value_name = "PX", default_value_t = 640)]
+    pub record_width: u32,
     /// Settings for the dweet.
     #[command(flatten)]
     pub dweet: DweetFlags,
@@ -150,6 +168,8 @@ impl RunArgs {
             name: name.into(),
             frames: None,
             paused: false,
+            watch: false,
+            record_width: 640,
             dweet: DweetFlags::default(),
             js: JsFlags::default(),
         }
@@ -176,9 +196,19 @@ pub struct CaptureArgs {
     /// Directory for NAME-000090.png files (created if missing).
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out: PathBuf,
-    /// Write the canvas bitmap at its own size instead of the site's 1920x1080 view.
+    /// Write the canvas bitmap at its own size (as NAME-000090-raw.png) instead of the site's
+    /// 1920x1080 view.
     #[arg(long)]
     pub raw: bool,
+    /// Name the files of a --js/--code capture NAME-000090.png (default: the file's stem, or
+    /// `code`/`stdin`), so they pair with `dweet capture NAME`'s files of the port.
+    #[arg(
+        long = "name",
+        id = "label",
+        value_name = "NAME",
+        requires = "js_source"
+    )]
+    pub label: Option<String>,
     /// Settings for the dweet.
     #[command(flatten)]
     pub dweet: DweetFlags,

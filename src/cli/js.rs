@@ -78,6 +78,26 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {
     )))
 }
 
+/// A JavaScript dweet from `code` that reports its errors on stderr, or the syntax error that
+/// keeps it from running (for `--watch`, which then keeps the last good version).
+#[cfg(feature = "js")]
+pub fn build_source(name: &str, code: &str, seed: u32) -> Result<Box<dyn crate::Dweet>> {
+    let opts = crate::js::JsOptions {
+        seed,
+        ..Default::default()
+    };
+    let mut d = crate::js::JsDweet::new(code, opts)?;
+    if let Some(e) = d.check_syntax() {
+        anyhow::bail!("{e}");
+    }
+    Ok(Box::new(Reporting {
+        name: name.to_string(),
+        inner: d,
+        log: Default::default(),
+        n: 0,
+    }))
+}
+
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(not(feature = "js"))]
 pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn crate::Dweet>)>> {

@@ -10,7 +10,11 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod port;
+pub mod record;
 pub mod verify;
+#[cfg(feature = "window")]
+pub mod watch;
 
 use crate::registry;
 use anyhow::{Context as _, Result};
@@ -53,6 +57,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Corpus(a)) => corpus::run(a),
         Some(Command::Verify(a)) => verify::run(a),
+        Some(Command::Port(a)) => port::run(a),
+        Some(Command::Record(a)) => record::run(a),
     }
 }
 
@@ -80,7 +86,7 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = crate::capture::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
-        Some(js) => js,
+        Some((stem, d)) => (a.label.clone().unwrap_or(stem), d),
         None => {
             let name = a.name.clone().unwrap_or_default();
             let dweet = registry::build(&name, &a.dweet.settings())?;
@@ -90,7 +96,11 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let mut runner = crate::Runner::new(dweet);
     let mut out = std::io::stdout().lock();
     let mut print_err = None;
-    crate::capture::capture(&mut runner, &name, &frames, &a.out, a.raw, |p| {
+    if !a.label.as_deref().is_none_or(is_file_name) {
+        anyhow::bail!("--name takes letters, digits, '-' and '_' only");
+    }
+    let opts = crate::capture::CaptureOptions::new(&name, &frames, &a.out).raw(a.raw);
+    crate::capture::capture_with(&mut runner, &opts, |p| {
         if let Err(e) = writeln!(out, "{}", p.display()) {
             print_err.get_or_insert(e);
         }
@@ -101,20 +111,54 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// True for a name fit for frame files: letters, digits, `-` and `_`.
+fn is_file_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+}
+
 #[cfg(feature = "window")]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
+    use crate::window::live::{run_dweet_live, LiveHooks};
     let mut opts = crate::window::WindowOptions {
         name: a.name.clone(),
         settings: a.dweet.settings(),
         frames: a.frames,
         paused: a.paused,
     };
-    if let Some((name, dweet)) = js::build(&a.js)? {
-        opts.name = name;
-        crate::window::run_dweet(dweet, &opts)?;
-        return Ok(ExitCode::SUCCESS);
+    let dweet = match js::build(&a.js)? {
+        Some((name, dweet)) => {
+            opts.name = name;
+            dweet
+        }
+        None => registry::build(&opts.name, &opts.settings)?,
+    };
+    if !(16..=1920).contains(&a.record_width) {
+        anyhow::bail!(
+            "--record-width must be from 16 to 1920 pixels, not {}",
+            a.record_width
+        );
     }
-    crate::window::run(opts)?;
+    let name = opts.name.clone();
+    let (mut hooks, _watcher) = match (&a.js.js, a.watch) {
+        (Some(file), true) if file.as_os_str() != "-" => {
+            #[cfg(feature = "js")]
+            {
+                let (h, w) = watch::hooks(file, a.js.seed.unwrap_or(0), &name)?;
+                (h, Some(w))
+            }
+            #[cfg(not(feature = "js"))]
+            {
+                let _ = file;
+                anyhow::bail!("--watch needs the `js` feature");
+            }
+        }
+        (_, true) => anyhow::bail!("--watch needs --js FILE (a file to watch, not stdin)"),
+        _ => (LiveHooks::new(move |e| watch::print_event(&name, e)), None),
+    };
+    hooks.record_width = a.record_width;
+    run_dweet_live(dweet, &opts, hooks)?;
     Ok(ExitCode::SUCCESS)
 }
 

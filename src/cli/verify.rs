@@ -1,6 +1,8 @@
-//! `dweet verify NAME`: the dweet's JavaScript (kept in its file under `dweets/`) in the engine
-//! against its Rust port, frame by frame (see [`crate::verify`]).
+//! `dweet verify NAME`: the dweet's JavaScript (kept in its file under `dweets/`, or given with
+//! `--js`/`--code`) in the engine against its Rust port, frame by frame (see [`crate::verify`]).
+//! This module owns the flags, the table and the exit code.
 
+use super::args::JsFlags;
 use anyhow::Result;
 use clap::Args as ClapArgs;
 use std::process::ExitCode;
@@ -13,12 +15,16 @@ pub struct VerifyArgs {
     /// Frames to compare: numbers and ranges (0,1,30 or 0..=120). Default 0,1,30,60,120.
     #[arg(long, value_name = "LIST")]
     pub frames: Option<String>,
-    /// The PSNR every compared frame needs, in dB.
-    #[arg(long, value_name = "DB", default_value_t = 40.0)]
-    pub min_psnr: f64,
+    /// Pass frames at this PSNR in dB or more instead of requiring identical canvases (an
+    /// opt-out for ports that knowingly round differently).
+    #[arg(long, value_name = "DB")]
+    pub min_psnr: Option<f64>,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Compare the port against this JavaScript instead of the JS kept in its file.
+    #[command(flatten)]
+    pub js: JsFlags,
 }
 
 /// Runs `dweet verify`.
@@ -30,28 +36,96 @@ pub fn run(_a: VerifyArgs) -> Result<ExitCode> {
 /// Runs `dweet verify`: prints the table (or JSON) and exits 1 if a frame fails.
 #[cfg(feature = "js")]
 pub fn run(a: VerifyArgs) -> Result<ExitCode> {
-    use crate::verify::{format_report, frames, verify, VerifyConfig};
-    if !(a.min_psnr.is_finite() && a.min_psnr > 0.0) {
-        anyhow::bail!(
-            "--min-psnr must be a positive number of dB, not {}",
-            a.min_psnr
-        );
+    use crate::verify::{frames, verify, verify_dweet, VerifyConfig, VerifyOptions};
+    use std::io::Write;
+    if let Some(db) = a.min_psnr {
+        if !(db.is_finite() && db > 0.0) {
+            anyhow::bail!("--min-psnr must be a positive number of dB, not {db}");
+        }
     }
-    let cfg = VerifyConfig {
-        name: a.name.clone(),
-        frames: frames(a.frames.as_deref())?,
-        min_psnr: a.min_psnr,
-        settings: crate::settings::Settings::new(),
+    let frames = frames(a.frames.as_deref())?;
+    let r = match super::js::source(&a.js)? {
+        Some(src) => {
+            let port = crate::registry::build(&a.name, &crate::settings::Settings::new())?;
+            let opts = VerifyOptions {
+                frames,
+                min_psnr: a.min_psnr,
+                seed: a.js.seed.unwrap_or(0),
+                ..VerifyOptions::default()
+            };
+            verify_dweet(&a.name, port, &src.code, &opts)?
+        }
+        None => verify(&VerifyConfig {
+            name: a.name.clone(),
+            frames,
+            min_psnr: a.min_psnr,
+            settings: crate::settings::Settings::new(),
+        })?,
     };
-    let r = verify(&cfg)?;
+    let mut out = std::io::stdout().lock();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        writeln!(out, "{}", serde_json::to_string_pretty(&r)?)?;
     } else {
-        print!("{}", format_report(&r));
+        write!(out, "{}", format_report(&r))?;
     }
+    out.flush()?;
     Ok(if r.passed() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The report as the table `dweet verify` prints.
+#[cfg(feature = "js")]
+pub fn format_report(r: &crate::verify::VerifyReport) -> String {
+    let rule = match r.min_psnr {
+        None => "identical canvases required".to_string(),
+        Some(db) => format!("threshold {db} dB"),
+    };
+    let mut s = format!(
+        "{}: the Rust port against its JavaScript ({rule}; raw canvas, then the site's view)\n{:>7}  {:>9}  {:>8}  {:>9}  {:>9}  {:>9}  result\n",
+        r.name, "frame", "PSNR dB", "max diff", "pixels", "site dB", "site px"
+    );
+    let db = |p: Option<f64>| p.map_or("identical".to_string(), |p| format!("{p:.2}"));
+    for f in &r.frames {
+        let psnr = if f.size_mismatch.is_some() {
+            "size".to_string()
+        } else {
+            db(f.psnr)
+        };
+        let (site_db, site_px) = f.site.map_or(("-".into(), "-".into()), |v| {
+            (db(v.psnr), v.differing_pixels.to_string())
+        });
+        let mut line = format!(
+            "{:>7}  {:>9}  {:>8}  {:>9}  {:>9}  {:>9}  {}",
+            f.frame,
+            psnr,
+            f.max_diff,
+            f.differing_pixels,
+            site_db,
+            site_px,
+            if f.pass { "ok" } else { "FAIL" }
+        );
+        if let Some(((aw, ah), (bw, bh))) = f.size_mismatch {
+            line += &format!(" (port {aw}x{ah}, JavaScript {bw}x{bh})");
+        }
+        if let Some(m) = &f.map {
+            line += &format!(
+                " (map: {} cells in JavaScript, {} in the port, {} differ; {} landings)",
+                m.js_cells, m.port_cells, m.differing, m.js_total
+            );
+        }
+        if let Some(e) = &f.js_error {
+            line += &format!(" (JavaScript threw: {e})");
+        }
+        s += &line;
+        s.push('\n');
+    }
+    s += if r.passed() {
+        "every frame passes\n"
+    } else {
+        "some frames fail\n"
+    };
+    s
 }

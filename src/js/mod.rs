@@ -123,6 +123,19 @@ impl JsDweet {
         self.syntax_error.as_deref()
     }
 
+    /// Compiles the code now, as the first frame would, and returns its syntax error if it
+    /// has one (so a reload can refuse code that would only throw).
+    pub fn check_syntax(&mut self) -> Option<String> {
+        if !self.compiled {
+            let host = self.host.clone();
+            let mut scratch = Context::new();
+            host::with_canvas(&host, &mut scratch, || {
+                self.ensure_compiled();
+            });
+        }
+        self.syntax_error.clone()
+    }
+
     fn classify(&mut self, o: Outcome) -> Option<JsError> {
         let missing_now = std::mem::take(&mut self.host.borrow_mut().missing_now);
         match o {

@@ -17,15 +17,8 @@
 
 use super::scene::Vec3;
 
-/// JavaScript's ToInt32 (what `~`, `|` and `>>` do to an operand), fast for in-range values.
-#[inline]
-pub fn to_int32(v: f64) -> i32 {
-    if v.abs() < 2147483648.0 {
-        v as i32 // truncation toward zero; NaN fails the test above and goes the slow way
-    } else {
-        crate::color::to_int32(v)
-    }
-}
+/// JavaScript's ToInt32 (what `~`, `|` and `>>` do to an operand): the crate's one definition.
+pub use crate::jsnum::to_int32;
 
 /// A map key as the dweet makes it: `[~X,~Y,~Z]`.
 pub type Cell = [i32; 3];
@@ -169,7 +162,12 @@ mod tests {
             f64::INFINITY,
             2147483647.9,
         ] {
-            assert_eq!(to_int32(v), crate::color::to_int32(v), "{v}");
+            let slow = if v.is_finite() {
+                (v.trunc().rem_euclid(4294967296.0) as u64 as u32) as i32
+            } else {
+                0
+            };
+            assert_eq!(to_int32(v), slow, "{v}");
         }
         assert_eq!(cell_of([0.1, 1.2, 2.3]), [-1, -2, -3]); // the write-up's example
         assert_eq!(cell_of([-0.5, 0.5, -1.5]), [-1, -1, 0]); // 0 merges its neighbours

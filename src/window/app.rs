@@ -42,6 +42,8 @@ pub struct App {
     buttons: u8,
     /// The last cursor position, in window pixels.
     cursor: (f64, f64),
+    /// Recording and reloading ([`super::live`]), when the caller plugged them in.
+    hooks: Option<super::live::LiveHooks>,
 }
 
 /// The window and what draws into it.
@@ -69,7 +71,13 @@ impl App {
             redraw_pending: false,
             buttons: 0,
             cursor: (0.0, 0.0),
+            hooks: None,
         }
+    }
+
+    /// Plugs in recording events and reloads.
+    pub fn set_hooks(&mut self, hooks: super::live::LiveHooks) {
+        self.hooks = Some(hooks);
     }
 
     /// Passes a mouse event to the dweet, at the cursor's place within the shown 16:9 frame.
@@ -295,7 +303,23 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let mut poll_again = None;
+        if let Some(hooks) = &mut self.hooks {
+            if hooks.poll(&mut self.session) {
+                self.request_redraw();
+                self.update_title(true);
+            }
+            if hooks.reload.is_some() {
+                poll_again = Some(Instant::now() + super::live::POLL);
+            }
+        }
         if self.session.should_quit() || self.failure.is_some() {
+            if let Some(hooks) = &mut self.hooks {
+                if self.session.recording() {
+                    self.session.toggle_recording(); // write what was recorded
+                    hooks.poll(&mut self.session);
+                }
+            }
             return event_loop.exit();
         }
         let visible = self.view.as_ref().is_some_and(|v| v.size.is_some());
@@ -312,6 +336,12 @@ impl ApplicationHandler for App {
                 }
             }
             _ => ControlFlow::Wait, // a redraw is coming, or nothing is scheduled
+        };
+        // With a watcher plugged in, wake up now and then to look for a new dweet.
+        let flow = match (flow, poll_again) {
+            (ControlFlow::Wait, Some(at)) => ControlFlow::WaitUntil(at),
+            (ControlFlow::WaitUntil(due), Some(at)) => ControlFlow::WaitUntil(due.min(at)),
+            (f, _) => f,
         };
         event_loop.set_control_flow(flow);
     }

@@ -18,6 +18,8 @@ pub enum Action {
     Restart,
     /// S: save the full 1920x1080 frame as a PNG in the working directory.
     Screenshot,
+    /// G: start or stop recording a GIF (`NAME-NNNNNN.gif` in the working directory).
+    Record,
     /// F or F11: fullscreen on and off.
     ToggleFullscreen,
     /// `]`: twice the `u` calls per shown frame (up to 64).
@@ -75,6 +77,7 @@ pub const KEYS: &[Binding] = &[
     bind(KeyName::Char("r"), KeyCode::KeyR, Action::Restart),
     bind(KeyName::Char("s"), KeyCode::KeyS, Action::Screenshot),
     bind(KeyName::Char("f"), KeyCode::KeyF, Action::ToggleFullscreen),
+    bind(KeyName::Char("g"), KeyCode::KeyG, Action::Record),
     bind(
         KeyName::Named(NamedKey::F11),
         KeyCode::F11,
@@ -139,6 +142,7 @@ mod tests {
             (ch("s"), KeyCode::KeyS, Action::Screenshot),
             (ch("S"), KeyCode::KeyS, Action::Screenshot),
             (ch("f"), KeyCode::KeyF, Action::ToggleFullscreen),
+            (ch("g"), KeyCode::KeyG, Action::Record),
             (
                 Key::Named(NamedKey::F11),
                 KeyCode::F11,

@@ -7,7 +7,8 @@
 //!   with no window in it, so they are unit-tested;
 //! - [`pacing`]: the site's 60 Hz cap without catch-up, and the fps / time-in-`u` meters;
 //! - [`keys`]: the key table; [`title`]: the title line;
-//! - [`app`]: the winit handler that joins them to a window and a softbuffer surface.
+//! - [`app`]: the winit handler that joins them to a window and a softbuffer surface;
+//! - [`live`]: recording a GIF with G, and swapping in a new dweet (`--watch`).
 //!
 //! With no display (no `DISPLAY` or `WAYLAND_DISPLAY`, or an X server that cannot be reached),
 //! [`run`] returns a one-line error that names the headless command instead. It never panics:
@@ -15,6 +16,7 @@
 
 pub mod app;
 pub mod keys;
+pub mod live;
 pub mod pacing;
 pub mod present;
 pub mod session;
@@ -66,7 +68,7 @@ pub fn run_dweet(dweet: Box<dyn crate::Dweet>, opts: &WindowOptions) -> Result<(
 }
 
 /// Connects to the display, or says there is none and what to run instead.
-fn open_event_loop(name: &str) -> Result<EventLoop<()>> {
+pub(crate) fn open_event_loop(name: &str) -> Result<EventLoop<()>> {
     let why = match crate::runner::call_guarded(EventLoop::new) {
         Ok(Ok(event_loop)) => return Ok(event_loop),
         Ok(Err(e)) => e.to_string(),

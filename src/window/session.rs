@@ -58,6 +58,11 @@ pub struct Session {
     frames: Option<u64>,
     in_u: Duration,
     error_lines: u64,
+    /// A message that stays in the title until the next reload (a failed reload's error).
+    notice: Option<String>,
+    recorder: Option<crate::record::LiveRecorder>,
+    record_width: u32,
+    events: Vec<super::live::LiveEvent>,
 }
 
 /// What [`Session::frame`] did.
@@ -96,6 +101,10 @@ impl Session {
             frames,
             in_u: Duration::ZERO,
             error_lines: 0,
+            notice: None,
+            recorder: None,
+            record_width: 640,
+            events: Vec::new(),
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -202,6 +211,10 @@ impl Session {
                 }
                 0
             }
+            Action::Record => {
+                self.toggle_recording();
+                0
+            }
             Action::Faster => {
                 self.speed = (self.speed * 2).min(MAX_SPEED);
                 0
@@ -232,6 +245,13 @@ impl Session {
         let r = self.runner.step();
         self.in_u += r.elapsed;
         self.report(&r);
+        if let Some(rec) = &mut self.recorder {
+            if let Err(e) = rec.offer(r.n, self.runner.context()) {
+                self.recorder = None;
+                self.events
+                    .push(super::live::LiveEvent::RecordingFailed(format!("{e:#}")));
+            }
+        }
         r
     }
 
@@ -333,7 +353,7 @@ impl Session {
         let message = if self.timed_out {
             Some(TIMED_OUT)
         } else {
-            self.error.as_deref()
+            self.error.as_deref().or(self.notice.as_deref())
         };
         format_title(&TitleInfo {
             name: &self.name,
@@ -351,6 +371,78 @@ impl Session {
     /// Lines printed to stderr about panics in `u` (see [`crate::runner::ErrorLog`]).
     pub fn error_lines(&self) -> u64 {
         self.error_lines
+    }
+
+    /// Swaps in a new dweet (a reload): frame 0 again with a fresh canvas, as the site
+    /// restarts a dweet on an edit. A recording goes on with the new dweet.
+    pub fn replace_dweet(&mut self, dweet: Box<dyn crate::Dweet>) {
+        self.runner = Runner::new(dweet);
+        self.error = None;
+        self.notice = None;
+        self.timed_out = false;
+        self.pacer.reset();
+        if let Some(rec) = &mut self.recorder {
+            rec.rebase(0);
+        }
+        if self.paused {
+            self.call(Instant::now() + FRAME_PERIOD);
+        }
+    }
+
+    /// Sets or clears the message kept in the title until the next reload.
+    pub fn set_notice(&mut self, notice: Option<String>) {
+        self.notice = notice;
+    }
+
+    /// The width of recorded GIFs.
+    pub fn set_record_width(&mut self, width: u32) {
+        self.record_width = width;
+    }
+
+    /// Queues an event for the window's caller.
+    pub fn push_event(&mut self, e: super::live::LiveEvent) {
+        self.events.push(e);
+    }
+
+    /// The events since the last call.
+    pub fn take_events(&mut self) -> Vec<super::live::LiveEvent> {
+        std::mem::take(&mut self.events)
+    }
+
+    /// True while G's recording runs.
+    pub fn recording(&self) -> bool {
+        self.recorder.is_some()
+    }
+
+    /// G: starts a GIF of the calls from the next one on (`NAME-NNNNNN.gif` in the screenshot
+    /// directory, N the first recorded frame), or ends the one running and writes it.
+    pub fn toggle_recording(&mut self) {
+        use super::live::LiveEvent;
+        match self.recorder.take() {
+            Some(rec) => {
+                let frames = rec.frames();
+                match rec.finish() {
+                    Ok(path) => self.events.push(LiveEvent::Recorded { path, frames }),
+                    Err(e) => self
+                        .events
+                        .push(LiveEvent::RecordingFailed(format!("{e:#}"))),
+                }
+            }
+            None => {
+                let n = self.runner.next_frame();
+                let name = format!("{}-{n:06}.gif", self.name);
+                let path = self.out_dir.join(name);
+                match crate::record::LiveRecorder::start(&path, self.record_width, n) {
+                    Ok(rec) => {
+                        self.recorder = Some(rec);
+                        self.events.push(LiveEvent::RecordingStarted(path));
+                    }
+                    Err(e) => self
+                        .events
+                        .push(LiveEvent::RecordingFailed(format!("{e:#}"))),
+                }
+            }
+        }
     }
 
     /// The directory screenshots go to.

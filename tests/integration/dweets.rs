@@ -126,8 +126,14 @@ fn port(name: &str) -> &'static str {
         .expect("a project dweet")
 }
 
+/// The site's limit: 140 characters is allowed, 141 is not.
+fn fits_the_site(n: usize) -> bool {
+    n <= 140
+}
+
 #[test]
 fn every_js_fits_in_140_characters() {
+    assert!(fits_the_site(140) && !fits_the_site(141));
     for e in registry::all() {
         // The site counts code points after turning CRLF into LF.
         let n = e.js.replace("\r\n", "\n").chars().count();
@@ -136,7 +142,7 @@ fn every_js_fits_in_140_characters() {
             assert!(dweet::dweets::photon::JS.len() == n && n > 140);
             continue;
         }
-        assert!(n < 140, "{}: {n} characters", e.name);
+        assert!(fits_the_site(n), "{}: {n} characters", e.name);
         if let Some((_, src)) = PORTS.iter().find(|(n, _)| *n == e.name) {
             assert!(
                 src.contains(&format!("{n} characters")),

@@ -1,0 +1,256 @@
+//! JavaScript's number operators for ported dweets: the one definition of ToInt32 and ToUint32,
+//! and what `~~x`, `x|0`, `&`, `^`, `<<`, `>>`, `>>>`, `**`, `&&`/`||` on numbers, truthiness,
+//! `Math.round`, `Math.min`/`max` and the engine's seeded `Math.random` come to in Rust.
+//!
+//! | JavaScript | Rust |
+//! |---|---|
+//! | `~~x`, `x\|0` | `to_int32(x) as f64` (or [`bor`]`(x, 0.0)`) |
+//! | `a\|b`, `a&b`, `a^b` | [`bor`], [`band`], [`bxor`] |
+//! | `a<<b`, `a>>b`, `a>>>b` | [`shl`], [`shr`], [`ushr`] |
+//! | `~a` | [`bnot`] |
+//! | `a%b` | `a % b` (Rust's `%` on f64 is JavaScript's: the sign of `a`) |
+//! | `a**b` | [`pow_op`] (the engine's `**`); `Math.pow(a,b)` is [`crate::jsmath::pow`] |
+//! | `if(a)`, `a?b:c` | [`truthy`]`(a)` (0, -0 and NaN are false) |
+//! | `Math.round`, `Math.min`, `Math.max` | [`round`], [`min`], [`max`] |
+//! | `Math.random()` | [`JsRandom::next`] (mulberry32, as the engine seeds it) |
+//!
+//! ```
+//! use dweet::{to_int32, jsnum::{bor, shr, truthy}};
+//! assert_eq!(to_int32(-3.7), -3); // ~~-3.7
+//! assert_eq!(bor(2147483648.0 + 5.0, 0.0), -2147483643.0); // (2**31+5)|0
+//! assert_eq!(shr(-9.0, 1.0), -5.0);
+//! assert!(!truthy(f64::NAN));
+//! ```
+
+/// The fill rules `x.fill('evenodd')` chooses between.
+pub use crate::canvas::FillRule;
+pub use crate::color::js_number_to_string as to_string;
+
+/// JavaScript's ToInt32 (the `|0` and `~` operators): truncate toward zero, wrap modulo 2^32.
+///
+/// NaN and the infinities become 0.
+#[inline]
+pub fn to_int32(v: f64) -> i32 {
+    if v.abs() < 2147483648.0 {
+        return v as i32; // truncation toward zero; NaN fails the test above
+    }
+    if !v.is_finite() {
+        return 0;
+    }
+    let m = v.trunc().rem_euclid(4294967296.0);
+    (m as u64 as u32) as i32
+}
+
+/// JavaScript's ToUint32 (the `>>>` operator).
+#[inline]
+pub fn to_uint32(v: f64) -> u32 {
+    to_int32(v) as u32
+}
+
+/// `a | b`.
+#[inline]
+pub fn bor(a: f64, b: f64) -> f64 {
+    (to_int32(a) | to_int32(b)) as f64
+}
+
+/// `a & b`.
+#[inline]
+pub fn band(a: f64, b: f64) -> f64 {
+    (to_int32(a) & to_int32(b)) as f64
+}
+
+/// `a ^ b`.
+#[inline]
+pub fn bxor(a: f64, b: f64) -> f64 {
+    (to_int32(a) ^ to_int32(b)) as f64
+}
+
+/// `~a`.
+#[inline]
+pub fn bnot(a: f64) -> f64 {
+    (!to_int32(a)) as f64
+}
+
+/// `a << b` (the shift count is taken mod 32).
+#[inline]
+pub fn shl(a: f64, b: f64) -> f64 {
+    to_int32(a).wrapping_shl(to_uint32(b) & 31) as f64
+}
+
+/// `a >> b`.
+#[inline]
+pub fn shr(a: f64, b: f64) -> f64 {
+    (to_int32(a) >> (to_uint32(b) & 31)) as f64
+}
+
+/// `a >>> b`.
+#[inline]
+pub fn ushr(a: f64, b: f64) -> f64 {
+    (to_uint32(a) >> (to_uint32(b) & 31)) as f64
+}
+
+/// The engine's `**` operator: QuickJS calls the C library's `pow` for it (see
+/// [`crate::jsmath`]), and so does Rust's `powf`. V8 (the site) computes `**` with its own
+/// `pow`, [`crate::jsmath::pow`], which agrees except in the last bit now and then.
+#[inline]
+pub fn pow_op(a: f64, b: f64) -> f64 {
+    // ECMAScript: 1 ** NaN and (-1) ** ±Infinity are NaN where C's pow gives 1.
+    if b.is_nan() || (a.abs() == 1.0 && b.is_infinite()) {
+        return f64::NAN;
+    }
+    a.powf(b)
+}
+
+/// JavaScript's ToBoolean for a number: false for 0, -0 and NaN.
+#[inline]
+pub fn truthy(v: f64) -> bool {
+    v != 0.0 && !v.is_nan()
+}
+
+/// A boolean as a number (`true` is 1 in arithmetic).
+#[inline]
+pub fn num(b: bool) -> f64 {
+    if b {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// `Math.round`: the nearest integer, halves toward +∞ (`Math.round(-2.5)` is -2), -0 kept.
+pub fn round(v: f64) -> f64 {
+    if !v.is_finite() || v.fract() == 0.0 {
+        return v;
+    }
+    let r = (v + 0.5).floor();
+    if r == 0.0 && v < 0.0 {
+        -0.0
+    } else if v > 0.0 && v < 0.5 {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// `Math.sign`: -1, 1, or the argument itself for ±0 and NaN.
+pub fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        v
+    }
+}
+
+/// `Math.min` of two numbers: NaN if either is, and -0 below +0.
+pub fn min(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else if a == b {
+        if a.is_sign_negative() {
+            a
+        } else {
+            b
+        }
+    } else if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `Math.max` of two numbers: NaN if either is, and +0 above -0.
+pub fn max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else if a == b {
+        if a.is_sign_positive() {
+            a
+        } else {
+            b
+        }
+    } else if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The engine's `Math.random`: mulberry32 with the engine's seed (`src/js/prelude.js`), so a
+/// port that draws the same numbers in the same order matches `dweet verify` (seed 0) exactly.
+/// The site's own `Math.random` is not seeded; no port can match it.
+#[derive(Debug, Clone)]
+pub struct JsRandom {
+    a: i32,
+}
+
+impl JsRandom {
+    /// The generator as the engine seeds it.
+    pub fn new(seed: u32) -> Self {
+        JsRandom { a: seed as i32 }
+    }
+
+    /// The next number in [0, 1).
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self) -> f64 {
+        self.a = self.a.wrapping_add(0x6D2B79F5);
+        let a = self.a;
+        let mut t = (a ^ ((a as u32) >> 15) as i32).wrapping_mul(1 | a);
+        t = t.wrapping_add((t ^ ((t as u32) >> 7) as i32).wrapping_mul(61 | t)) ^ t;
+        ((t ^ ((t as u32) >> 14) as i32) as u32) as f64 / 4294967296.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn int32_conversions_are_javascripts() {
+        assert_eq!(to_int32(f64::NAN), 0);
+        assert_eq!(to_int32(f64::INFINITY), 0);
+        assert_eq!(to_int32(-3.7), -3);
+        assert_eq!(to_int32(300.9), 300);
+        assert_eq!(to_int32(2147483648.0 + 5.0), -2147483643);
+        assert_eq!(to_int32(4294967296.0 + 7.0), 7);
+        assert_eq!(to_int32(-0.5), 0);
+        assert_eq!(to_int32(1e300), 0);
+        assert_eq!(to_int32(-2147483648.0), i32::MIN);
+        assert_eq!(to_int32(2147483647.9), i32::MAX);
+        assert_eq!(to_uint32(-1.0), u32::MAX);
+        assert_eq!(ushr(-1.0, 0.0), 4294967295.0);
+        assert_eq!(shl(1.0, 33.0), 2.0);
+        assert_eq!(shl(1.0, 31.0), -2147483648.0);
+        assert_eq!(bnot(bnot(-7.9)), -7.0);
+        assert_eq!(bxor(5.0, 3.0), 6.0);
+        assert_eq!(band(-1.0, 255.5), 255.0);
+    }
+
+    #[test]
+    fn math_helpers_are_javascripts() {
+        assert_eq!(round(2.5), 3.0);
+        assert_eq!(round(-2.5), -2.0);
+        assert!(round(-0.2).is_sign_negative());
+        assert_eq!(round(0.49999999999999994), 0.0);
+        assert_eq!(min(0.0, -0.0).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(max(-0.0, 0.0).to_bits(), 0.0f64.to_bits());
+        assert!(min(1.0, f64::NAN).is_nan());
+        assert!(pow_op(1.0, f64::INFINITY).is_nan());
+        assert_eq!(pow_op(2.0, 10.0), 1024.0);
+        assert!(truthy(-1.0) && !truthy(-0.0) && !truthy(0.0));
+    }
+
+    #[cfg(feature = "js")]
+    #[test]
+    fn js_random_is_the_engines() {
+        let mut js = crate::js::JsDweet::new("", Default::default()).unwrap();
+        let text = js
+            .eval_string("JSON.stringify([Math.random(),Math.random(),Math.random()])")
+            .unwrap();
+        let want: Vec<f64> = serde_json::from_str(&text).unwrap();
+        let mut r = JsRandom::new(0);
+        let got: Vec<f64> = (0..3).map(|_| r.next()).collect();
+        assert_eq!(got, want);
+    }
+}
