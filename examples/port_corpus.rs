@@ -78,7 +78,8 @@ fn main() -> Result<()> {
     // 2. Build them all in one scratch crate.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = root.join("target/port-corpus");
-    let target = root.join("target/outside-crate-target");
+    // This checkout's own target dir: the dependencies are built there already.
+    let target = root.join("target");
     let mut alive: Vec<(u64, String, String)> = ported;
     let mut compile_failed = 0;
     let bin = loop {

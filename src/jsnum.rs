@@ -244,7 +244,7 @@ mod tests {
     #[cfg(feature = "js")]
     #[test]
     fn js_random_is_the_engines() {
-        let mut js = crate::js::JsDweet::new("", Default::default()).unwrap();
+        let js = crate::js::JsDweet::new("", Default::default()).unwrap();
         let text = js
             .eval_string("JSON.stringify([Math.random(),Math.random(),Math.random()])")
             .unwrap();

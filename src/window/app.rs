@@ -304,13 +304,19 @@ impl ApplicationHandler for App {
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         let mut poll_again = None;
+        let mut swapped = false;
         if let Some(hooks) = &mut self.hooks {
-            if hooks.poll(&mut self.session) {
-                self.request_redraw();
-                self.update_title(true);
-            }
+            swapped = hooks.poll(&mut self.session);
             if hooks.reload.is_some() {
                 poll_again = Some(Instant::now() + super::live::POLL);
+            }
+        }
+        if swapped || self.session.title() != self.title {
+            if swapped {
+                self.request_redraw();
+            }
+            if swapped || self.session.paused() {
+                self.update_title(true);
             }
         }
         if self.session.should_quit() || self.failure.is_some() {
