@@ -21,8 +21,7 @@ fn main() -> anyhow::Result<()> {
         }
     };
     let mut runner = Runner::new(Box::new(spiral));
-    let opts = capture::CaptureOptions::new("spiral", &[60], "out");
-    let paths = capture::capture_with(&mut runner, &opts, |_| {})?;
+    let paths = capture(&mut runner, "spiral", &[60], "out".as_ref(), false, |_| {})?;
     for p in paths {
         println!("{}", p.display());
     }

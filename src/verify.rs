@@ -12,8 +12,8 @@
 //! (mulberry32, seed [`VerifyOptions::seed`]); a port that uses randomness matches it only
 //! through [`crate::JsRandom`] with the same seed.
 
-use crate::capture::parse_frames;
-use crate::dweet::Dweet;
+use crate::frames::parse_frames;
+use crate::program::Dweet;
 use crate::js::{JsDweet, JsOptions};
 use crate::metrics::{diff_bytes, differing_pixels};
 use crate::registry;
@@ -211,7 +211,7 @@ impl Port {
             }
             Port::Photon(d, x) => {
                 x.set_frame(crate::clock::frame_of(n));
-                crate::dweet::Dweet::frame(d.as_mut(), crate::clock::t_of(n), x);
+                crate::program::Dweet::frame(d.as_mut(), crate::clock::t_of(n), x);
             }
         }
     }

@@ -140,7 +140,7 @@ impl CompositeOp {
     /// this crate's profile settings do not apply. The high-precision (f32) pipeline has no
     /// such lane; images and layers already go through it (tiny-skia's pattern stages are
     /// high-precision only). Tested from an outside crate's debug build in
-    /// `tests/outside_crate.rs`.
+    /// `tests/cli/outside_crate.rs`.
     pub fn needs_hq_pipeline(self) -> bool {
         matches!(self, CompositeOp::Overlay | CompositeOp::HardLight)
     }

@@ -10,16 +10,19 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod plot;
 pub mod port;
+pub mod progress;
 pub mod record;
+pub mod show;
 pub mod verify;
 #[cfg(feature = "window")]
 pub mod watch;
 
-use crate::registry;
 use anyhow::{Context as _, Result};
 use args::{Args, CaptureArgs, Command, ListArgs, RunArgs};
 use clap::Parser;
+use dweet::registry;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -84,7 +87,7 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 }
 
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
-    let frames = crate::capture::parse_frames(&a.frames).context("--frames")?;
+    let frames = dweet::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
         Some((stem, d)) => (a.label.clone().unwrap_or(stem), d),
         None => {
@@ -93,40 +96,38 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
             (name, dweet)
         }
     };
-    let mut runner = crate::Runner::new(dweet);
-    let mut out = std::io::stdout().lock();
-    let mut print_err = None;
     if !a.label.as_deref().is_none_or(is_file_name) {
         anyhow::bail!("--name takes letters, digits, '-' and '_' only");
     }
-    let opts = crate::capture::CaptureOptions::new(&name, &frames, &a.out).raw(a.raw);
-    crate::capture::capture_with(&mut runner, &opts, |p| {
-        if let Err(e) = writeln!(out, "{}", p.display()) {
-            print_err.get_or_insert(e);
-        }
-    })?;
-    if let Some(e) = print_err {
-        return Err(e.into());
-    }
+    let mut runner = dweet::Runner::new(dweet);
+    let mut shower = show::Shower::new(format!("capturing {name}"));
+    let opts = dweet::CaptureOptions::new(&name, &frames, &a.out).raw(a.raw);
+    let r = dweet::capture_with(&mut runner, &opts, |e| shower.show(e));
+    shower.finish()?;
+    r?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// True for a name fit for frame files: letters, digits, `-` and `_`.
 fn is_file_name(s: &str) -> bool {
     !s.is_empty()
-        && s.chars()
+        && s
+            .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }
 
 #[cfg(feature = "window")]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
-    use crate::window::live::{run_dweet_live, LiveHooks};
-    let mut opts = crate::window::WindowOptions {
+    let mut opts = dweet::window::WindowOptions {
         name: a.name.clone(),
         settings: a.dweet.settings(),
         frames: a.frames,
         paused: a.paused,
+        screenshot_dir: std::env::current_dir()
+            .context("finding the working directory for screenshots")?,
     };
+    let mut shower = show::Shower::new("");
+    let on_event = move |e| shower.show(e);
     let dweet = match js::build(&a.js)? {
         Some((name, dweet)) => {
             opts.name = name;
@@ -140,26 +141,34 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
             a.record_width
         );
     }
-    let name = opts.name.clone();
-    let (mut hooks, _watcher) = match (&a.js.js, a.watch) {
+    let mut hooks = dweet::window::live::LiveHooks {
+        record_width: a.record_width,
+        ..Default::default()
+    };
+    // The watcher lives as long as the window.
+    let _watcher = match (&a.js.js, a.watch) {
         (Some(file), true) if file.as_os_str() != "-" => {
-            #[cfg(feature = "js")]
-            {
-                let (h, w) = watch::hooks(file, a.js.seed.unwrap_or(0), &name)?;
-                (h, Some(w))
-            }
-            #[cfg(not(feature = "js"))]
-            {
-                let _ = file;
-                anyhow::bail!("--watch needs the `js` feature");
-            }
+            let (rx, w) = watch::watch(file, a.js.seed.unwrap_or(0), &opts.name)?;
+            hooks.reload = Some(rx);
+            Some(w)
         }
         (_, true) => anyhow::bail!("--watch needs --js FILE (a file to watch, not stdin)"),
-        _ => (LiveHooks::new(move |e| watch::print_event(&name, e)), None),
+        _ => None,
     };
-    hooks.record_width = a.record_width;
-    run_dweet_live(dweet, &opts, hooks)?;
-    Ok(ExitCode::SUCCESS)
+    let r = dweet::window::live::run_dweet_live(dweet, &opts, hooks, on_event);
+    match r {
+        Err(e) if e.downcast_ref::<dweet::window::NoDisplay>().is_some() => {
+            let what = if a.js.given() {
+                "--js FILE"
+            } else {
+                opts.name.as_str()
+            };
+            Err(anyhow::anyhow!(
+                "{e}. Capture frames headless instead: dweet capture {what} --frames 0,60 --out out"
+            ))
+        }
+        r => r.map(|()| ExitCode::SUCCESS),
+    }
 }
 
 #[cfg(not(feature = "window"))]
@@ -172,4 +181,85 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
         "this build has no window (built without the `window` feature); capture frames headless instead: dweet capture {} --frames 0,60 --out out",
         a.name
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::args::Args;
+    use clap::Parser;
+
+    const README: &str = include_str!("../../README.md");
+
+    /// The rows of the README table under `heading`: each row's first cell, without its
+    /// backticks.
+    fn first_cells(heading: &str) -> Vec<String> {
+        let start = README
+            .find(heading)
+            .unwrap_or_else(|| panic!("README has no {heading:?}"));
+        README[start..]
+            .lines()
+            .skip(1)
+            .skip_while(|l| !l.starts_with('|'))
+            .take_while(|l| l.starts_with('|'))
+            .skip(2) // the header and the |---| line
+            .map(|l| {
+                let cell = l.trim_start_matches('|').split(" | ").next().unwrap_or("");
+                cell.trim().trim_matches('`').to_string()
+            })
+            .collect()
+    }
+
+    /// Splits a command as a shell would for the README's commands: words, and '...' quoted.
+    fn words(cmd: &str) -> Vec<String> {
+        let (mut out, mut word, mut quoted, mut any) = (Vec::new(), String::new(), false, false);
+        for ch in cmd.chars() {
+            match ch {
+                '\'' => {
+                    quoted = !quoted;
+                    any = true;
+                }
+                ' ' if !quoted => {
+                    if any {
+                        out.push(std::mem::take(&mut word));
+                        any = false;
+                    }
+                }
+                _ => {
+                    word.push(ch);
+                    any = true;
+                }
+            }
+        }
+        if any {
+            out.push(word);
+        }
+        out
+    }
+
+    #[test]
+    fn readme_commands_parse() {
+        let cmds = first_cells("## Commands");
+        assert!(cmds.len() >= 10, "the commands table: {cmds:?}");
+        for cmd in cmds {
+            let argv = words(&cmd);
+            assert_eq!(argv[0], "dweet", "{cmd}");
+            if let Err(e) = Args::try_parse_from(&argv) {
+                panic!("README command `{cmd}` does not parse: {e}");
+            }
+        }
+        // And a wrong one would be caught.
+        assert!(Args::try_parse_from(words("dweet capture default --framez 0")).is_err());
+    }
+
+    #[test]
+    fn readme_lists_the_registry_s_dweets() {
+        let mut listed = first_cells("## The dweets");
+        let mut names: Vec<String> = dweet::registry::all()
+            .iter()
+            .map(|e| e.name.to_string())
+            .collect();
+        listed.sort();
+        names.sort();
+        assert_eq!(listed, names, "README's dweets table against the registry");
+    }
 }

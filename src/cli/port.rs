@@ -1,5 +1,5 @@
 //! `dweet port NAME --code '...'|--js FILE`: writes `dweets/NAME.rs` (the JavaScript, the
-//! port, `ENTRY`) and registers it in `dweets/mod.rs` ([`crate::port`] makes the text; this
+//! port, `ENTRY`) and registers it in `dweets/mod.rs` ([`dweet::port`] makes the text; this
 //! module owns the flags, the files and what is printed).
 
 use super::args::JsFlags;
@@ -45,14 +45,14 @@ pub fn run(a: PortArgs) -> Result<ExitCode> {
     if exists && !a.force {
         bail!("{} exists; pass --force to replace it", file.display());
     }
-    let mut taken: Vec<&str> = crate::port::modules(&mod_rs);
-    taken.extend(crate::registry::all().iter().map(|e| e.name));
+    let mut taken: Vec<&str> = dweet::port::modules(&mod_rs);
+    taken.extend(dweet::registry::all().iter().map(|e| e.name));
     if a.force {
         taken.retain(|n| *n != a.name);
     }
-    crate::port::check_name(&a.name, &taken)?;
-    let out = crate::port::port_file(&a.name, &src.code, !a.no_translate, "crate");
-    let new_mod = crate::port::register(&mod_rs, &a.name)?;
+    dweet::port::check_name(&a.name, &taken)?;
+    let out = dweet::port::port_file(&a.name, &src.code, !a.no_translate, "crate");
+    let new_mod = dweet::port::register(&mod_rs, &a.name)?;
     write_new(&file, out.source.as_bytes())?;
     if new_mod != mod_rs {
         write_new(&mod_path, new_mod.as_bytes())?;

@@ -1,5 +1,5 @@
 //! `dweet record NAME|--js FILE|--code '...' --seconds S --out FILE.gif|FILE.png`: an animated
-//! GIF or APNG of a dweet ([`crate::record`]), with a progress bar on stderr.
+//! GIF or APNG of a dweet ([`dweet::record`]), with a progress bar on stderr.
 
 use super::args::{DweetFlags, JsFlags};
 use anyhow::Result;
@@ -36,7 +36,7 @@ pub struct RecordArgs {
 
 /// Runs `dweet record`: prints the file's path when it is written.
 pub fn run(a: RecordArgs) -> Result<ExitCode> {
-    use crate::record::{record_file, Format, RecordOptions};
+    use dweet::record::{record_file, Format, RecordOptions};
     let format = Format::from_path(&a.out)?;
     let opts = RecordOptions {
         format,
@@ -49,13 +49,13 @@ pub fn run(a: RecordArgs) -> Result<ExitCode> {
         Some(js) => js,
         None => {
             let name = a.name.clone().unwrap_or_default();
-            let d = crate::registry::build(&name, &a.dweet.settings())?;
+            let d = dweet::registry::build(&name, &a.dweet.settings())?;
             (name, d)
         }
     };
-    let mut runner = crate::Runner::new(dweet);
+    let mut runner = dweet::Runner::new(dweet);
     let mut bar =
-        crate::progress::Progress::new(opts.frames().len() as u64, &format!("recording {name}"));
+        super::progress::Progress::new(opts.frames().len() as u64, &format!("recording {name}"));
     let r = record_file(&mut runner, &opts, &a.out, |done, _| bar.set(done));
     bar.finish();
     let s = r?;

@@ -1,5 +1,5 @@
 //! `dweet verify NAME`: the dweet's JavaScript (kept in its file under `dweets/`, or given with
-//! `--js`/`--code`) in the engine against its Rust port, frame by frame (see [`crate::verify`]).
+//! `--js`/`--code`) in the engine against its Rust port, frame by frame (see [`dweet::verify`]).
 //! This module owns the flags, the table and the exit code.
 
 use super::args::JsFlags;
@@ -36,7 +36,7 @@ pub fn run(_a: VerifyArgs) -> Result<ExitCode> {
 /// Runs `dweet verify`: prints the table (or JSON) and exits 1 if a frame fails.
 #[cfg(feature = "js")]
 pub fn run(a: VerifyArgs) -> Result<ExitCode> {
-    use crate::verify::{frames, verify, verify_dweet, VerifyConfig, VerifyOptions};
+    use dweet::verify::{frames, verify, verify_dweet, VerifyConfig, VerifyOptions};
     use std::io::Write;
     if let Some(db) = a.min_psnr {
         if !(db.is_finite() && db > 0.0) {
@@ -46,7 +46,7 @@ pub fn run(a: VerifyArgs) -> Result<ExitCode> {
     let frames = frames(a.frames.as_deref())?;
     let r = match super::js::source(&a.js)? {
         Some(src) => {
-            let port = crate::registry::build(&a.name, &crate::settings::Settings::new())?;
+            let port = dweet::registry::build(&a.name, &dweet::Settings::new())?;
             let opts = VerifyOptions {
                 frames,
                 min_psnr: a.min_psnr,
@@ -59,7 +59,7 @@ pub fn run(a: VerifyArgs) -> Result<ExitCode> {
             name: a.name.clone(),
             frames,
             min_psnr: a.min_psnr,
-            settings: crate::settings::Settings::new(),
+            settings: dweet::Settings::new(),
         })?,
     };
     let mut out = std::io::stdout().lock();
@@ -78,7 +78,7 @@ pub fn run(a: VerifyArgs) -> Result<ExitCode> {
 
 /// The report as the table `dweet verify` prints.
 #[cfg(feature = "js")]
-pub fn format_report(r: &crate::verify::VerifyReport) -> String {
+pub fn format_report(r: &dweet::verify::VerifyReport) -> String {
     let rule = match r.min_psnr {
         None => "identical canvases required".to_string(),
         Some(db) => format!("threshold {db} dB"),

@@ -1,10 +1,9 @@
 //! `dweet run --js FILE --watch`: reloads the dweet when FILE is saved (the `notify` crate),
 //! restarting at frame 0 as the site does on an edit. A syntax error goes to stderr and the
-//! title, and the last good dweet keeps running. Also prints the window's events (G's GIFs).
+//! title, and the last good dweet keeps running.
 
-use crate::window::live::LiveEvent;
 #[cfg(feature = "js")]
-use crate::window::live::{LiveHooks, Rebuild};
+use dweet::window::live::Rebuild;
 #[cfg(feature = "js")]
 use anyhow::{Context as _, Result};
 #[cfg(feature = "js")]
@@ -14,30 +13,11 @@ use std::path::{Path, PathBuf};
 #[cfg(feature = "js")]
 use std::sync::mpsc;
 
-/// Prints a live window's events: recordings to stdout (their paths), the rest to stderr.
-pub fn print_event(name: &str, e: LiveEvent) {
-    use std::io::Write;
-    match e {
-        LiveEvent::RecordingStarted(p) => {
-            eprintln!("dweet: recording {} (G again to stop)", p.display())
-        }
-        LiveEvent::Recorded { path, frames } => {
-            let _ = writeln!(std::io::stdout(), "{}", path.display());
-            eprintln!("dweet: wrote {frames} frames to {}", path.display());
-        }
-        LiveEvent::RecordingFailed(m) => eprintln!("dweet: recording failed: {m}"),
-        LiveEvent::Reloaded => eprintln!("dweet: {name}: reloaded, from frame 0"),
-        LiveEvent::ReloadFailed(m) => {
-            eprintln!("dweet: {name}: not reloaded, the last good version keeps running: {m}")
-        }
-    }
-}
-
 #[cfg(feature = "js")]
 /// The rebuild for the code now in `path`: a JavaScript dweet, refused on a syntax error.
 fn rebuild(path: &Path, seed: u32, name: String) -> Rebuild {
     let path = path.to_path_buf();
-    Box::new(move || -> Result<Box<dyn crate::Dweet>> {
+    Box::new(move || -> Result<Box<dyn dweet::Dweet>> {
         let code = std::fs::read_to_string(&path)
             .with_context(|| format!("reading {}", path.display()))?;
         super::js::build_source(&name, &code, seed)
@@ -45,12 +25,13 @@ fn rebuild(path: &Path, seed: u32, name: String) -> Rebuild {
 }
 
 #[cfg(feature = "js")]
-/// Hooks that reload `file` on each save; the watcher lives as long as the returned guard.
-pub fn hooks(
+/// A channel of rebuilds, one each time `file` is saved; the watcher lives as long as the
+/// returned guard.
+pub fn watch(
     file: &Path,
     seed: u32,
     name: &str,
-) -> Result<(LiveHooks, notify::RecommendedWatcher)> {
+) -> Result<(mpsc::Receiver<Rebuild>, notify::RecommendedWatcher)> {
     let file: PathBuf =
         std::fs::canonicalize(file).with_context(|| format!("watching {}", file.display()))?;
     let dir = file
@@ -76,8 +57,15 @@ pub fn hooks(
     watcher
         .watch(&dir, RecursiveMode::NonRecursive)
         .with_context(|| format!("watching {}", dir.display()))?;
-    let printed = name.to_string();
-    let mut h = LiveHooks::new(move |e| print_event(&printed, e));
-    h.reload = Some(rx);
-    Ok((h, watcher))
+    Ok((rx, watcher))
+}
+
+#[cfg(not(feature = "js"))]
+/// Without the `js` feature there is no JavaScript to watch.
+pub fn watch(
+    _file: &std::path::Path,
+    _seed: u32,
+    _name: &str,
+) -> anyhow::Result<(std::sync::mpsc::Receiver<dweet::window::live::Rebuild>, ())> {
+    anyhow::bail!("--watch needs the `js` feature")
 }

@@ -17,7 +17,7 @@
 
 use super::scene::Vec3;
 
-/// JavaScript's ToInt32 (what `~`, `|` and `>>` do to an operand): the crate's one definition.
+/// JavaScript's ToInt32 (what `~`, `|` and `>>` do to an operand), as the dweet uses it.
 pub use crate::jsnum::to_int32;
 
 /// A map key as the dweet makes it: `[~X,~Y,~Z]`.
@@ -151,24 +151,7 @@ mod tests {
     }
 
     #[test]
-    fn to_int32_is_js() {
-        for v in [
-            0.5,
-            -0.5,
-            -1.5,
-            1e10,
-            -3e9,
-            f64::NAN,
-            f64::INFINITY,
-            2147483647.9,
-        ] {
-            let slow = if v.is_finite() {
-                (v.trunc().rem_euclid(4294967296.0) as u64 as u32) as i32
-            } else {
-                0
-            };
-            assert_eq!(to_int32(v), slow, "{v}");
-        }
+    fn cells_are_the_dweets_tilde_keys() {
         assert_eq!(cell_of([0.1, 1.2, 2.3]), [-1, -2, -3]); // the write-up's example
         assert_eq!(cell_of([-0.5, 0.5, -1.5]), [-1, -1, 0]); // 0 merges its neighbours
     }

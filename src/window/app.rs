@@ -12,6 +12,7 @@ use super::keys::{action_for, Action};
 use super::pacing::EARLY_SLACK;
 use super::present;
 use super::session::Session;
+use crate::event::Event;
 use anyhow::{anyhow, Result};
 use softbuffer::Surface;
 use std::num::NonZeroU32;
@@ -29,10 +30,20 @@ pub const INITIAL_SIZE: LogicalSize<f64> = LogicalSize::new(960.0, 540.0);
 /// The fastest the title is rewritten while running (it carries `t`, so it changes each frame).
 pub const TITLE_PERIOD: Duration = Duration::from_millis(100);
 
+/// Where the window host sends its [`Event`]s (the `dweet` binary prints them).
+pub struct EventSink(pub Box<dyn FnMut(Event)>);
+
+impl std::fmt::Debug for EventSink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("EventSink")
+    }
+}
+
 /// The live window host: the session, and the window once it exists.
 #[derive(Debug)]
 pub struct App {
     session: Session,
+    sink: EventSink,
     view: Option<View>,
     failure: Option<anyhow::Error>,
     title: String,
@@ -43,7 +54,7 @@ pub struct App {
     /// The last cursor position, in window pixels.
     cursor: (f64, f64),
     /// Recording and reloading ([`super::live`]), when the caller plugged them in.
-    hooks: Option<super::live::LiveHooks>,
+    hooks: Option<(super::live::LiveHooks, String)>,
 }
 
 /// The window and what draws into it.
@@ -60,10 +71,12 @@ struct View {
 }
 
 impl App {
-    /// A host for `session`; the window opens when the event loop resumes.
-    pub fn new(session: Session) -> Self {
+    /// A host for `session` that sends its events to `sink`; the window opens when the event
+    /// loop resumes.
+    pub fn new(session: Session, sink: EventSink) -> Self {
         App {
             session,
+            sink,
             view: None,
             failure: None,
             title: String::new(),
@@ -76,18 +89,18 @@ impl App {
     }
 
     /// Plugs in recording events and reloads.
-    pub fn set_hooks(&mut self, hooks: super::live::LiveHooks) {
-        self.hooks = Some(hooks);
+    pub fn set_hooks(&mut self, hooks: super::live::LiveHooks, name: &str) {
+        self.hooks = Some((hooks, name.to_string()));
     }
 
     /// Passes a mouse event to the dweet, at the cursor's place within the shown 16:9 frame.
-    fn pointer(&mut self, kind: crate::dweet::PointerKind, button: u8) {
+    fn pointer(&mut self, kind: crate::program::PointerKind, button: u8) {
         let Some(view) = &self.view else { return };
         let size = view.window.inner_size();
         let Some((fx, fy, _, _)) = crate::display::letterbox(size.width, size.height) else {
             return;
         };
-        let event = crate::dweet::PointerEvent {
+        let event = crate::program::PointerEvent {
             kind,
             x: self.cursor.0 - fx as f64,
             y: self.cursor.1 - fy as f64,
@@ -111,10 +124,10 @@ impl App {
         };
         let kind = if state == ElementState::Pressed {
             self.buttons |= bit;
-            crate::dweet::PointerKind::Down
+            crate::program::PointerKind::Down
         } else {
             self.buttons &= !bit;
-            crate::dweet::PointerKind::Up
+            crate::program::PointerKind::Up
         };
         self.pointer(kind, b);
     }
@@ -188,7 +201,7 @@ impl App {
         let Some(view) = &mut self.view else { return };
         let was_hidden = view.size.is_none();
         if let Err(e) = view.resize(size) {
-            eprintln!("dweet: {e:#}");
+            (self.sink.0)(Event::HostError(format!("{e:#}")));
         }
         if was_hidden && view.size.is_some() {
             self.session.reset_pacing(); // back from a minimise: time away is not owed
@@ -210,6 +223,9 @@ impl App {
             }
         }
         self.session.shown(Instant::now());
+        for e in self.session.take_events() {
+            (self.sink.0)(e);
+        }
         self.update_title(had_keys || done.calls == 0);
         if done.more_queued {
             self.request_redraw();
@@ -295,7 +311,7 @@ impl ApplicationHandler for App {
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             WindowEvent::CursorMoved { position, .. } => {
                 self.cursor = (position.x, position.y);
-                self.pointer(crate::dweet::PointerKind::Move, 0);
+                self.pointer(crate::program::PointerKind::Move, 0);
             }
             WindowEvent::MouseInput { state, button, .. } => self.mouse_input(state, button),
             _ => {}
@@ -305,8 +321,8 @@ impl ApplicationHandler for App {
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         let mut poll_again = None;
         let mut swapped = false;
-        if let Some(hooks) = &mut self.hooks {
-            swapped = hooks.poll(&mut self.session);
+        if let Some((hooks, name)) = &mut self.hooks {
+            swapped = hooks.poll(&mut self.session, name);
             if hooks.reload.is_some() {
                 poll_again = Some(Instant::now() + super::live::POLL);
             }
@@ -320,13 +336,16 @@ impl ApplicationHandler for App {
             }
         }
         if self.session.should_quit() || self.failure.is_some() {
-            if let Some(hooks) = &mut self.hooks {
-                if self.session.recording() {
-                    self.session.toggle_recording(); // write what was recorded
-                    hooks.poll(&mut self.session);
-                }
+            if self.session.recording() {
+                self.session.toggle_recording(); // write what was recorded
+            }
+            for e in self.session.take_events() {
+                (self.sink.0)(e);
             }
             return event_loop.exit();
+        }
+        for e in self.session.take_events() {
+            (self.sink.0)(e);
         }
         let visible = self.view.as_ref().is_some_and(|v| v.size.is_some());
         if self.session.has_queued() {
