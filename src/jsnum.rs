@@ -22,10 +22,10 @@
 //! assert!(!truthy(f64::NAN));
 //! ```
 
-/// `Number.prototype.toString()`: the name ported code uses ([`js_number_to_string`]).
-pub use js_number_to_string as to_string;
 /// The fill rules `x.fill('evenodd')` chooses between.
 pub use crate::canvas::FillRule;
+/// `Number.prototype.toString()`: the name ported code uses ([`js_number_to_string`]).
+pub use js_number_to_string as to_string;
 
 /// JavaScript's ToInt32 (the `|0` and `~` operators): truncate toward zero, wrap modulo 2^32.
 ///

@@ -13,9 +13,9 @@
 //! through [`crate::JsRandom`] with the same seed.
 
 use crate::frames::parse_frames;
-use crate::program::Dweet;
 use crate::js::{JsDweet, JsOptions};
 use crate::metrics::{diff_bytes, differing_pixels};
+use crate::program::Dweet;
 use crate::registry;
 use crate::runner::Runner;
 use crate::settings::Settings;

@@ -111,8 +111,7 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
 /// True for a name fit for frame files: letters, digits, `-` and `_`.
 fn is_file_name(s: &str) -> bool {
     !s.is_empty()
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }
 

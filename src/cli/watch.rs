@@ -3,9 +3,9 @@
 //! title, and the last good dweet keeps running.
 
 #[cfg(feature = "js")]
-use dweet::window::live::Rebuild;
-#[cfg(feature = "js")]
 use anyhow::{Context as _, Result};
+#[cfg(feature = "js")]
+use dweet::window::live::Rebuild;
 #[cfg(feature = "js")]
 use notify::{RecursiveMode, Watcher};
 #[cfg(feature = "js")]

@@ -67,9 +67,9 @@ impl LiveHooks {
                         "{name}: not reloaded, the last good version keeps running: {msg}"
                     )));
                 }
-                Err(panic) => session.push_event(Event::HostError(format!(
-                    "{name}: not reloaded: {panic}"
-                ))),
+                Err(panic) => {
+                    session.push_event(Event::HostError(format!("{name}: not reloaded: {panic}")))
+                }
             }
         }
         swapped
