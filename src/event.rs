@@ -23,6 +23,8 @@ pub enum Event {
     Written(PathBuf),
     /// A screenshot was saved to this file (the window's S key).
     Screenshot(PathBuf),
+    /// A recording was written to this file, whole (the window's G key).
+    Recorded(PathBuf),
     /// A dweet reported an error (or a call over dwitter's time limit) on frame `frame`.
     /// `line` is what the run's error log keeps: repeats are counted, not sent again.
     DweetError {
@@ -48,7 +50,10 @@ impl Event {
                 Some(format!("dweet: {name} frame {frame}: {line}"))
             }
             Event::HostError(msg) | Event::Note(msg) => Some(format!("dweet: {msg}")),
-            Event::Progress { .. } | Event::Written(_) | Event::Screenshot(_) => None,
+            Event::Progress { .. }
+            | Event::Written(_)
+            | Event::Screenshot(_)
+            | Event::Recorded(_) => None,
         }
     }
 }

@@ -38,11 +38,13 @@ mod frames;
 #[cfg(feature = "js")]
 pub mod js;
 pub mod jsmath;
-mod jsnum;
+pub mod jsnum;
 pub mod metrics;
 pub mod output;
 pub mod photon;
 mod program;
+pub mod port;
+pub mod record;
 pub mod registry;
 mod runner;
 mod settings;
@@ -50,6 +52,11 @@ mod settings;
 pub mod verify;
 #[cfg(feature = "window")]
 pub mod window;
+
+/// The porting guide, `docs/porting.md`: its `rust` blocks run as doc tests.
+#[cfg(all(doctest, feature = "js"))]
+#[doc = include_str!("../docs/porting.md")]
+pub struct PortingGuide;
 
 /// The dweets this crate carries, one file each under `dweets/` beside the JavaScript it ports
 /// (mounted from there: the folder sits at the top of the package, as the project's layout has
@@ -64,11 +71,11 @@ pub use canvas::{
     LineCap, LineJoin, Paint, Path2D, Shadow, TextAlign, TextBaseline, TextMetrics, DEFAULT_HEIGHT,
     DEFAULT_WIDTH, MAX_AREA, MAX_SIDE,
 };
-pub use capture::{capture, frame_file_name, frame_png};
+pub use capture::{capture, capture_with, frame_file_name, frame_png, raw_frame_file_name, CaptureOptions};
 pub use color::{hsl_to_rgb, parse_css_color, Alpha, Color, RColor, R};
 pub use event::Event;
 pub use frames::{parse_frames, MAX_FRAME};
-pub use jsnum::{js_number_to_string, to_int32, to_uint32};
+pub use jsnum::{js_number_to_string, to_int32, to_uint32, JsRandom};
 pub use program::{Dweet, PointerEvent, PointerKind, C, S, T};
 pub use runner::{
     call_guarded, form_of, ErrorLog, FrameReport, Runner, FRAME_LIMIT, MAX_FORMS, TIMED_OUT,

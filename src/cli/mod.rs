@@ -11,11 +11,15 @@ pub mod converge;
 pub mod corpus;
 pub mod js;
 pub mod plot;
+pub mod port;
 pub mod progress;
+pub mod record;
 pub mod say;
 pub mod show;
 pub mod signals;
 pub mod verify;
+#[cfg(feature = "window")]
+pub mod watch;
 
 use anyhow::{Context as _, Result};
 use args::{Args, CaptureArgs, Command, ListArgs, RunArgs};
@@ -59,6 +63,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Corpus(a)) => corpus::run(a),
         Some(Command::Verify(a)) => verify::run(a),
+        Some(Command::Port(a)) => port::run(a),
+        Some(Command::Record(a)) => record::run(a),
     }
 }
 
@@ -86,9 +92,9 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = dweet::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
-        Some(js) => {
+        Some((stem, d)) => {
             a.dweet.check_applies("JavaScript given with --js or --code")?;
-            js
+            (a.label.clone().unwrap_or(stem), d)
         }
         None => {
             let name = a.name.clone().unwrap_or_default();
@@ -98,6 +104,9 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
             (name, dweet)
         }
     };
+    if !a.label.as_deref().is_none_or(is_file_name) {
+        anyhow::bail!("--name takes letters, digits, '-' and '_' only");
+    }
     let mut runner = dweet::Runner::new(dweet);
     if !a.js.given() {
         if let Some(m) = a.js.memory {
@@ -105,12 +114,18 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
         }
     }
     let mut shower = show::Shower::new(format!("capturing {name}"));
-    let r = dweet::capture(&mut runner, &name, &frames, &a.out, a.raw, |e| {
-        shower.show(e)
-    });
+    let opts = dweet::CaptureOptions::new(&name, &frames, &a.out).raw(a.raw);
+    let r = dweet::capture_with(&mut runner, &opts, |e| shower.show(e));
     shower.finish()?;
     r?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// True for a name fit for frame files: letters, digits, `-` and `_`.
+fn is_file_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }
 
 #[cfg(feature = "window")]
@@ -125,18 +140,39 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
     };
     let mut shower = show::Shower::new("");
     let on_event = move |e| shower.show(e);
-    let r = match js::build(&a.js)? {
+    let dweet = match js::build(&a.js)? {
         Some((name, dweet)) => {
             a.dweet.check_applies("JavaScript given with --js or --code")?;
             opts.name = name;
-            dweet::window::run_dweet(dweet, &opts, on_event)
+            dweet
         }
         None => {
             registry::find(&a.name)?;
             a.dweet.check_applies(&a.name)?;
-            dweet::window::run(opts.clone(), on_event)
+            registry::build(&opts.name, &opts.settings)?
         }
     };
+    if !(16..=1920).contains(&a.record_width) {
+        anyhow::bail!(
+            "--record-width must be from 16 to 1920 pixels, not {}",
+            a.record_width
+        );
+    }
+    let mut hooks = dweet::window::live::LiveHooks {
+        record_width: a.record_width,
+        ..Default::default()
+    };
+    // The watcher lives as long as the window.
+    let _watcher = match (&a.js.js, a.watch) {
+        (Some(file), true) if file.as_os_str() != "-" => {
+            let (rx, w) = watch::watch(file, a.js.seed.unwrap_or(0), &opts.name)?;
+            hooks.reload = Some(rx);
+            Some(w)
+        }
+        (_, true) => anyhow::bail!("--watch needs --js FILE (a file to watch, not stdin)"),
+        _ => None,
+    };
+    let r = dweet::window::live::run_dweet_live(dweet, &opts, hooks, on_event);
     match r {
         Err(e) if e.downcast_ref::<dweet::window::NoDisplay>().is_some() => {
             let what = if a.js.given() {

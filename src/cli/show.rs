@@ -36,7 +36,7 @@ impl Shower {
                     .get_or_insert_with(|| Progress::new(*total, what))
                     .set(*done);
             }
-            Event::Written(p) | Event::Screenshot(p) => {
+            Event::Written(p) | Event::Screenshot(p) | Event::Recorded(p) => {
                 if self.stdout_error.is_none() {
                     if let Err(err) = writeln!(std::io::stdout().lock(), "{}", p.display()) {
                         self.stdout_error = Some(err);

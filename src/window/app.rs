@@ -53,6 +53,8 @@ pub struct App {
     buttons: u8,
     /// The last cursor position, in window pixels.
     cursor: (f64, f64),
+    /// Recording and reloading ([`super::live`]), when the caller plugged them in.
+    hooks: Option<(super::live::LiveHooks, String)>,
 }
 
 /// The window and what draws into it.
@@ -82,7 +84,13 @@ impl App {
             redraw_pending: false,
             buttons: 0,
             cursor: (0.0, 0.0),
+            hooks: None,
         }
+    }
+
+    /// Plugs in recording events and reloads.
+    pub fn set_hooks(&mut self, hooks: super::live::LiveHooks, name: &str) {
+        self.hooks = Some((hooks, name.to_string()));
     }
 
     /// Passes a mouse event to the dweet, at the cursor's place within the shown 16:9 frame.
@@ -311,8 +319,33 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let mut poll_again = None;
+        let mut swapped = false;
+        if let Some((hooks, name)) = &mut self.hooks {
+            swapped = hooks.poll(&mut self.session, name);
+            if hooks.reload.is_some() {
+                poll_again = Some(Instant::now() + super::live::POLL);
+            }
+        }
+        if swapped || self.session.title() != self.title {
+            if swapped {
+                self.request_redraw();
+            }
+            if swapped || self.session.paused() {
+                self.update_title(true);
+            }
+        }
         if self.session.should_quit() || self.failure.is_some() {
+            if self.session.recording() {
+                self.session.toggle_recording(); // write what was recorded
+            }
+            for e in self.session.take_events() {
+                (self.sink.0)(e);
+            }
             return event_loop.exit();
+        }
+        for e in self.session.take_events() {
+            (self.sink.0)(e);
         }
         let visible = self.view.as_ref().is_some_and(|v| v.size.is_some());
         if self.session.has_queued() {
@@ -328,6 +361,12 @@ impl ApplicationHandler for App {
                 }
             }
             _ => ControlFlow::Wait, // a redraw is coming, or nothing is scheduled
+        };
+        // With a watcher plugged in, wake up now and then to look for a new dweet.
+        let flow = match (flow, poll_again) {
+            (ControlFlow::Wait, Some(at)) => ControlFlow::WaitUntil(at),
+            (ControlFlow::WaitUntil(due), Some(at)) => ControlFlow::WaitUntil(due.min(at)),
+            (f, _) => f,
         };
         event_loop.set_control_flow(flow);
     }

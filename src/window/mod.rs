@@ -15,6 +15,7 @@
 
 pub(crate) mod app;
 pub(crate) mod keys;
+pub mod live;
 pub(crate) mod pacing;
 pub(crate) mod present;
 pub(crate) mod session;
@@ -73,7 +74,7 @@ pub fn run_dweet(
 }
 
 /// Connects to the display, or says there is none and what to run instead.
-fn open_event_loop() -> Result<EventLoop<()>> {
+pub(crate) fn open_event_loop() -> Result<EventLoop<()>> {
     let why = match crate::runner::call_guarded(EventLoop::new) {
         Ok(Ok(event_loop)) => return Ok(event_loop),
         Ok(Err(e)) => e.to_string(),

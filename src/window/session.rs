@@ -57,6 +57,10 @@ pub struct Session {
     in_u: Duration,
     error_lines: u64,
     events: Vec<Event>,
+    /// A message that stays in the title until the next reload (a failed reload's error).
+    notice: Option<String>,
+    recorder: Option<crate::record::LiveRecorder>,
+    record_width: u32,
 }
 
 /// What [`Session::frame`] did.
@@ -96,6 +100,9 @@ impl Session {
             in_u: Duration::ZERO,
             error_lines: 0,
             events: Vec::new(),
+            notice: None,
+            recorder: None,
+            record_width: 640,
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -205,6 +212,10 @@ impl Session {
                 }
                 0
             }
+            Action::Record => {
+                self.toggle_recording();
+                0
+            }
             Action::Faster => {
                 self.speed = (self.speed * 2).min(MAX_SPEED);
                 0
@@ -235,6 +246,13 @@ impl Session {
         let r = self.runner.step();
         self.in_u += r.elapsed;
         self.report(&r);
+        if let Some(rec) = &mut self.recorder {
+            if let Err(e) = rec.offer(r.n, self.runner.context()) {
+                self.recorder = None;
+                self.events
+                    .push(Event::HostError(format!("recording failed: {e:#}")));
+            }
+        }
         r
     }
 
@@ -353,7 +371,7 @@ impl Session {
         let message = if self.timed_out {
             Some(TIMED_OUT)
         } else {
-            self.error.as_deref()
+            self.error.as_deref().or(self.notice.as_deref())
         };
         format_title(&TitleInfo {
             name: &self.name,
@@ -366,6 +384,81 @@ impl Session {
             status: status.as_deref(),
             message,
         })
+    }
+
+    /// Swaps in a new dweet (a reload): frame 0 again with a fresh canvas, as the site
+    /// restarts a dweet on an edit. A recording goes on with the new dweet.
+    pub fn replace_dweet(&mut self, dweet: Box<dyn crate::Dweet>) {
+        self.runner = Runner::new(dweet);
+        self.error = None;
+        self.notice = None;
+        self.timed_out = false;
+        self.pacer.reset();
+        if let Some(rec) = &mut self.recorder {
+            rec.rebase(0);
+        }
+        if self.paused {
+            self.call(Instant::now() + FRAME_PERIOD);
+        }
+    }
+
+    /// Sets or clears the message kept in the title until the next reload.
+    pub fn set_notice(&mut self, notice: Option<String>) {
+        self.notice = notice;
+    }
+
+    /// The width of recorded GIFs.
+    pub fn set_record_width(&mut self, width: u32) {
+        self.record_width = width;
+    }
+
+    /// Queues an event for the window's host.
+    pub fn push_event(&mut self, e: Event) {
+        self.events.push(e);
+    }
+
+    /// True while G's recording runs.
+    pub fn recording(&self) -> bool {
+        self.recorder.is_some()
+    }
+
+    /// G: starts a GIF of the calls from the next one on (`NAME-NNNNNN.gif` in the screenshot
+    /// directory, N the first recorded frame), or ends the one running and writes it
+    /// ([`Event::Recorded`]).
+    pub fn toggle_recording(&mut self) {
+        match self.recorder.take() {
+            Some(rec) => {
+                let frames = rec.frames();
+                match rec.finish() {
+                    Ok(path) => {
+                        self.events.push(Event::Note(format!(
+                            "wrote {frames} frames to {}",
+                            path.display()
+                        )));
+                        self.events.push(Event::Recorded(path));
+                    }
+                    Err(e) => self
+                        .events
+                        .push(Event::HostError(format!("recording failed: {e:#}"))),
+                }
+            }
+            None => {
+                let n = self.runner.next_frame();
+                let path = self.out_dir.join(format!("{}-{n:06}.gif", self.name));
+                match crate::record::LiveRecorder::start(&path, self.record_width, n) {
+                    Ok(rec) => {
+                        self.recorder = Some(rec);
+                        self.events.push(Event::Note(format!(
+                            "recording {} (G again to stop)",
+                            path.display()
+                        )));
+                    }
+                    Err(e) => self
+                        .events
+                        .push(Event::HostError(format!("recording failed: {e:#}"))),
+                }
+            }
+        }
     }
 
     /// The events since the last call (screenshots, error lines, notes), for the host to show.

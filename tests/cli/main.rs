@@ -1,9 +1,13 @@
 //! The `dweet` binary and headless capture: arguments and one-line errors, PNG capture, dweets
-//! that panic, and the module docs every source file must have.
+//! that panic, the module docs every source file must have, `dweet port`, `dweet record`, and the
+//! crate used from an outside crate's debug build.
 
 mod args;
 mod capture;
 mod module_docs;
+mod outside_crate;
 mod panics;
 #[cfg(feature = "js")]
 mod limits;
+mod port;
+mod record;
