@@ -105,7 +105,7 @@ fn bench(c: &mut Criterion) {
 
     // The faithful model, sequential: 8320 photons (one frame's) per iteration, into its map.
     let mut d = PhotonDweet::new(Config {
-        model: ModelKind::Dweet,
+        model: ModelKind::Replay,
         ..Config::default()
     })
     .unwrap();

@@ -24,20 +24,40 @@
 //! }
 //! ```
 //!
-//! The port is [`crate::photon`]: the `dweet` model is this code operation by operation (f64,
-//! ToInt32 for `~`, `|` and `>>`, libm's `sin` for `S`, the same scene and order), checked
-//! against this very file run in Node (`tests/photon_js.rs`); `cube` and `ideal` are cleaner
-//! models beside it.
+//! The port is [`crate::photon`]: the `replay` model is this code operation by operation (f64,
+//! ToInt32 for `~`, `|` and `>>`, V8's own `Math.sin` for `S` ([`crate::jsmath::sin`]), the
+//! same scene and order), checked against this very file run in Node (`tests/photon_js.rs`);
+//! `chains` is its physics on every core, and `cube`, `ideal` and `fast` are cleaner models
+//! beside it ([`crate::photon::models::ModelKind`] lists them all).
 
 use crate::registry::Entry;
 
 /// The dweet as it runs on dwitter.net.
 pub const JS: &str = include_str!("photon.js");
 
+/// The line `dweet list` shows; its list of models is checked against
+/// [`crate::photon::models::ModelKind::ALL`].
+pub const DESCRIPTION: &str = "photon mapping by random marching: a lit room and its block converging (models: replay, chains, cube, ideal, fast, lanes)";
+
 /// The registry entry.
 pub const ENTRY: Entry = Entry {
     name: "photon",
-    description: "photon mapping by random marching: a lit room and its block converging (--model dweet|cube|ideal|fast)",
+    description: DESCRIPTION,
     js: JS,
     build: crate::photon::build,
 };
+
+#[cfg(test)]
+mod tests {
+    use crate::photon::models::ModelKind;
+
+    #[test]
+    fn description_lists_the_models() {
+        let listed = super::DESCRIPTION
+            .split("(models: ")
+            .nth(1)
+            .and_then(|r| r.strip_suffix(')'))
+            .expect("the description ends with its models");
+        assert_eq!(listed, ModelKind::names());
+    }
+}

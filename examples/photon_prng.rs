@@ -47,7 +47,7 @@ fn main() -> anyhow::Result<()> {
             if q.passes() { "yes" } else { "no" }
         );
     }
-    let key = RefKey::new(ModelKind::Dweet, 1, 8320, ref_photons)?;
+    let key = RefKey::new(ModelKind::Replay, 1, 8320, ref_photons)?;
     let r = reference::load_or_build(key, &reference::cache_dir(), 0)?;
     let image_frames = frames * 10 / 3;
     println!(

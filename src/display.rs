@@ -37,6 +37,15 @@ pub fn render_frame(x: &Context, w: u32, h: u32) -> Option<Pixmap> {
 pub fn render_frame_into(x: &Context, out: &mut Pixmap) {
     let (w, h) = (out.width(), out.height());
     let style = x.style();
+    if let Some(src) = x.pixmap().filter(|s| s.width() == w && h > 0) {
+        let bg = style.background.unwrap_or(crate::color::Color::WHITE);
+        if bg.a == 255 {
+            if let Some(lut) = channel_table(style) {
+                straight_over(src, [bg.r, bg.g, bg.b], &lut, out);
+                return;
+            }
+        }
+    }
     match (x.pixmap(), fast_path(x, w, h)) {
         (Some(src), Some((scale, box_h))) => {
             let bg = style.background.unwrap_or(crate::color::Color::WHITE);
@@ -61,6 +70,30 @@ pub fn render_frame_into(x: &Context, out: &mut Pixmap) {
             }
         }
     }
+}
+
+/// The straight path of [`render_frame_into`]: a canvas as wide as the frame (a 1920-wide
+/// canvas in a 1920x1080 frame) needs no scaling, so each shown pixel is the canvas pixel over
+/// the opaque background `bg`, through the filters' per-channel table `lut`, in one pass; the
+/// rows below the canvas are the page's white. The same arithmetic as tiny-skia's pipeline
+/// (its low-precision source-over, `s + (d·(255 − a) + 255) >> 8`), so the same pixels as
+/// [`render_frame_skia`] (tested).
+fn straight_over(src: &Pixmap, bg: [u8; 3], lut: &[u8; 256], out: &mut Pixmap) {
+    let w = out.width() as usize;
+    let rows = (src.height() as usize).min(out.height() as usize);
+    let (top, rest) = out.data_mut().split_at_mut(4 * w * rows);
+    let over = |s: u8, d: u8, a: u8| {
+        let v = s as u32 + ((d as u32 * (255 - a as u32) + 255) >> 8);
+        lut[v.min(255) as usize]
+    };
+    for (o, p) in top.chunks_exact_mut(4).zip(src.data().chunks_exact(4)) {
+        let a = p[3];
+        o[0] = over(p[0], bg[0], a);
+        o[1] = over(p[1], bg[1], a);
+        o[2] = over(p[2], bg[2], a);
+        o[3] = 255;
+    }
+    rest.fill(255);
 }
 
 /// The scale and the box height when [`render_frame_into`] takes its fast path: a canvas with
@@ -372,6 +405,36 @@ mod tests {
             render_frame(&x, 640, 360).unwrap().data(),
             render_frame_skia(&x, 640, 360).unwrap().data()
         );
+    }
+
+    #[test]
+    fn straight_path_is_tiny_skia_bit_for_bit() {
+        // A canvas as wide as the frame, as the photon dweet draws at scale 15.
+        for (k, (w, h)) in [(1920, 975), (1920, 1200), (640, 300)].into_iter().enumerate() {
+            for (j, css) in [
+                "filter:invert(1",
+                "",
+                "background:#123456;filter:invert(0.3)",
+                "filter:brightness(1.4) contrast(0.7)",
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let mut x = noise(w, h, (k * 7 + j) as u64);
+                if j == 0 {
+                    for p in x.pixels_mut() {
+                        let a = p.alpha();
+                        *p = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a).unwrap();
+                    }
+                }
+                x.set_style(css);
+                let fh = w * 9 / 16;
+                let a = render_frame(&x, w, fh).unwrap();
+                let b = render_frame_skia(&x, w, fh).unwrap();
+                let bad = a.pixels().iter().zip(b.pixels()).position(|(p, q)| p != q);
+                assert!(bad.is_none(), "{w}x{h} {css:?}: first difference at {bad:?}");
+            }
+        }
     }
 
     #[test]

@@ -26,6 +26,17 @@ pub trait Dweet {
     /// depends only on the frame number. Default: ignored.
     fn set_live_budget(&mut self, _budget: Option<Duration>) {}
 
+    /// Live mode only: the width in pixels the canvas is shown at (the window's 16:9 frame),
+    /// told before each frame; a dweet that draws at a chosen resolution may follow it.
+    /// Default: ignored.
+    fn set_view_width(&mut self, _width: u32) {}
+
+    /// Messages for the host to show once, taken (the photon dweet says why its map is a
+    /// hash map). The library never prints them itself. Default: none.
+    fn take_notes(&mut self) -> Vec<String> {
+        Vec::new()
+    }
+
     /// Live mode only: a mouse event over the shown canvas, for dweets that assign handlers
     /// (`c.onmousemove`, `onclick`); a handler may draw on `x`. Default: ignored.
     fn pointer(&mut self, _event: &PointerEvent, _x: &mut Context) {}

@@ -320,6 +320,16 @@ impl Runner {
     pub fn set_live_budget(&mut self, budget: Option<Duration>) {
         self.dweet.set_live_budget(budget);
     }
+
+    /// Tells the dweet the width the canvas is shown at (window only).
+    pub fn set_view_width(&mut self, width: u32) {
+        self.dweet.set_view_width(width);
+    }
+
+    /// The dweet's messages for the host to show once ([`Dweet::take_notes`]), taken.
+    pub fn take_notes(&mut self) -> Vec<String> {
+        self.dweet.take_notes()
+    }
 }
 
 #[cfg(test)]

@@ -155,10 +155,10 @@ fn cube_and_dweet_against_lambert_pinned() {
     let pins = [
         (ModelKind::Cube, 0.0, 1, 0.3128, 0.1215, 0.7482, 0.7301),
         (ModelKind::Cube, 60.0, 1, 0.3789, 0.1108, 0.7015, 0.7291),
-        (ModelKind::Dweet, 0.0, 1, 0.0, 0.0, 0.0, 0.0),
-        (ModelKind::Dweet, 60.0, 1, 0.4054, 0.0, 0.7746, 0.8568),
-        (ModelKind::Dweet, 0.0, 2, 0.3133, 0.0772, 0.8016, 0.0),
-        (ModelKind::Dweet, 30.0, 2, 0.3121, 0.0635, 0.7688, 0.7447),
+        (ModelKind::Replay, 0.0, 1, 0.0, 0.0, 0.0, 0.0),
+        (ModelKind::Replay, 60.0, 1, 0.4054, 0.0, 0.7746, 0.8568),
+        (ModelKind::Replay, 0.0, 2, 0.3133, 0.0772, 0.8016, 0.0),
+        (ModelKind::Replay, 30.0, 2, 0.3121, 0.0635, 0.7688, 0.7447),
     ];
     for (m, wi, axis, refl, p30, p60, corner) in pins {
         let r = run(m, wi, 1, axis);

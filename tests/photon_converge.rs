@@ -113,11 +113,11 @@ fn rows_do_not_depend_on_the_thread_count() {
 /// offsetting `t` gives independent samples.
 #[test]
 fn reference_halves_are_independent_samples() {
-    let dweet_key = RefKey::new(ModelKind::Dweet, 1, PER_CALL, 2_000_000).unwrap();
+    let dweet_key = RefKey::new(ModelKind::Replay, 1, PER_CALL, 2_000_000).unwrap();
     let dweet_ref = reference::build(dweet_key, 0, |_, _| {}).unwrap();
     for (model, r) in [
         (ModelKind::Ideal, ideal_ref()),
-        (ModelKind::Dweet, &dweet_ref),
+        (ModelKind::Replay, &dweet_ref),
     ] {
         let rep = run(&cfg(model, 0, 100_000, 0), r);
         let noise = rep.ref_noise;

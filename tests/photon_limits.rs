@@ -4,7 +4,7 @@
 //! the `dweet` model's PRNG past the point where f64 breaks it. README "Limits and edge cases".
 
 use dweet::photon::march::{cell_of, fly, End, Event, Limits, Stepper, MAX_STEPS};
-use dweet::photon::models::{cube::CubeModel, dweet::DweetModel, ideal::IdealModel, Model};
+use dweet::photon::models::{cube::CubeModel, replay::ReplayModel, ideal::IdealModel, Model};
 use dweet::photon::scene::{solid_js_fast, Scene, Vec3};
 use dweet::photon::{map, Config, PhotonDweet, MAX_PHOTONS};
 use dweet::{Context, Dweet, Settings};
@@ -37,9 +37,9 @@ fn frames(d: &mut PhotonDweet, n: u64) -> Context {
 fn a_step_near_zero_is_capped_counted_and_does_not_stick() {
     let light = Scene::dweet().light;
     // The dweet model from the light with a step of 1e-9: 2^24 steps go 0.017 units.
-    let mut m = DweetModel {
+    let mut m = ReplayModel {
         t: 1.0,
-        ..DweetModel::new()
+        ..ReplayModel::new()
     };
     let f = fly(
         solid_js_fast,
@@ -404,12 +404,12 @@ fn photon_and_rattle_limits() {
     let e = cfg(&[("photons", &(MAX_PHOTONS + 1).to_string())])
         .unwrap_err()
         .to_string();
-    assert!(e.contains("--photons") && e.contains("100000000"), "{e}");
+    assert!(e.starts_with("photons ") && e.contains("100000000"), "{e}");
     for ok in ["0", "1000"] {
         cfg(&[("rattles", ok)]).unwrap();
     }
     let e = cfg(&[("rattles", "1001")]).unwrap_err().to_string();
-    assert!(e.contains("--rattles") && e.contains("1000"), "{e}");
+    assert!(e.starts_with("rattles must") && e.contains("1000"), "{e}");
     // 0 and 1 photons per frame run, in both the ordered and the batched paths.
     for model in ["dweet", "cube"] {
         for p in [0u64, 1] {
@@ -430,7 +430,7 @@ fn photon_and_rattle_limits() {
     // Rattles 1000: photons wander 1000 landings deep into the infinite walls; the map's bounds
     // grow with the depth, past the dense grid's limit, so it is a hash map (with the reason).
     let mut d = PhotonDweet::new(
-        cfg(&[("model", "ideal"), ("photons", "2000"), ("rattles", "1000")]).unwrap(),
+        cfg(&[("model", "ideal"), ("photons", "2000"), ("rattles", "1000"), ("map", "full")]).unwrap(),
     )
     .unwrap();
     assert_eq!(d.map().kind(), "hash map");
@@ -447,7 +447,7 @@ fn rooms_of_one_and_of_4096_cells() {
     // One cell: the light and eye at its centre; every step lands in a wall.
     for model in ["dweet", "cube", "ideal"] {
         let mut d = PhotonDweet::with_scene(
-            cfg(&[("model", model), ("photons", "5000")]).unwrap(),
+            cfg(&[("model", model), ("photons", "5000"), ("map", "full")]).unwrap(),
             Scene::boxed(1).unwrap(),
         )
         .unwrap();
@@ -467,7 +467,7 @@ fn rooms_of_one_and_of_4096_cells() {
     }
     // 4096 cells a side: a dense grid would be 4105³ × 4 bytes, 258 GiB; it is never allocated.
     let mut d = PhotonDweet::with_scene(
-        cfg(&[("model", "cube"), ("photons", "500")]).unwrap(),
+        cfg(&[("model", "cube"), ("photons", "500"), ("map", "full")]).unwrap(),
         Scene::boxed(4096).unwrap(),
     )
     .unwrap();
@@ -493,7 +493,7 @@ fn past_1e17_seconds_the_prng_wrecks_the_image_and_fools_the_estimate() {
     use dweet::photon::models::ModelKind;
     use dweet::photon::reference::{build, RefKey};
     let r = build(
-        RefKey::new(ModelKind::Dweet, 1, 8320, 8 * 8320).unwrap(),
+        RefKey::new(ModelKind::Replay, 1, 8320, 8 * 8320).unwrap(),
         0,
         |_, _| {},
     )

@@ -97,8 +97,13 @@ fn scale_grows_scene_and_image() {
         .iter()
         .any(|p| p.alpha() > 0));
     assert!(d.map_note.is_none());
-    let big = PhotonDweet::new(cfg(&[("scale", "8"), ("model", "cube")])).unwrap();
+    // The full map, asked for, falls back to a hash map at scale 8 (and says why); the
+    // default map keeps only the cells the camera sees, with nothing to say.
+    let big = PhotonDweet::new(cfg(&[("scale", "8"), ("model", "cube"), ("map", "full")])).unwrap();
     assert!(big.map_note.as_deref().unwrap().contains("hash map"));
+    let mut big = PhotonDweet::new(cfg(&[("scale", "8"), ("model", "cube")])).unwrap();
+    assert!(big.map_note.is_none() && big.take_notes().is_empty());
+    assert_eq!(big.map().kind(), "visible cells");
 }
 
 #[test]

@@ -76,16 +76,17 @@ impl JsFlags {
 /// Settings passed to the dweet itself (used by the photon dweet; others ignore them).
 #[derive(Debug, Clone, Default, ClapArgs)]
 pub struct DweetFlags {
-    /// Photon model: dweet (faithful), cube, ideal, fast (ideal with closed-form flights),
-    /// lanes (ideal marched in f32 lanes).
-    #[arg(long, value_name = "MODEL")]
-    pub model: Option<String>,
+    /// Photon model (a live window's default: chains; headless: replay). `dweet`, the
+    /// replay's old name, is accepted for one release.
+    #[arg(long, value_name = "MODEL", value_enum)]
+    pub model: Option<crate::cli::model_arg::ModelArg>,
     /// Photons traced per u(t) call in headless runs.
     #[arg(long, value_name = "N")]
     pub photons: Option<u64>,
-    /// Scene scale in cells per unit; grows the camera resolution with it.
+    /// Scene scale in cells per unit (1 to 15, or auto: the window's width; a live window's
+    /// default); grows the camera resolution with it.
     #[arg(long, value_name = "K")]
-    pub scale: Option<u32>,
+    pub scale: Option<String>,
     /// Tone-mapping exposure.
     #[arg(long, value_name = "E")]
     pub exposure: Option<f64>,
@@ -102,12 +103,12 @@ impl DweetFlags {
     pub fn settings(&self) -> Settings {
         let mut s = Settings::new();
         if let Some(v) = &self.model {
-            s.set("model", v);
+            s.set("model", v.0.name());
         }
         if let Some(v) = self.photons {
             s.set("photons", v);
         }
-        if let Some(v) = self.scale {
+        if let Some(v) = &self.scale {
             s.set("scale", v);
         }
         if let Some(v) = self.exposure {
@@ -119,8 +120,18 @@ impl DweetFlags {
         if let Some(v) = self.threads {
             s.set("threads", v);
         }
+        if fast_scalar_from_env() {
+            s.set("scalar", true);
+        }
         s
     }
+}
+
+/// True when the environment variable `DWEET_FAST_SCALAR` is set (non-empty): the fast model
+/// then runs photon by photon instead of in AVX2 lanes (the photon setting `scalar`). The
+/// binary reads it; the library never reads the environment.
+pub fn fast_scalar_from_env() -> bool {
+    std::env::var_os("DWEET_FAST_SCALAR").is_some_and(|v| !v.is_empty())
 }
 
 /// `dweet run`.

@@ -3,7 +3,7 @@
 
 use crate::photon::bench::{self, BenchConfig, BenchResult};
 use crate::photon::models::ModelKind;
-use anyhow::{bail, Context as _, Result};
+use anyhow::{bail, Result};
 use clap::Args as ClapArgs;
 use std::io::Write;
 use std::process::ExitCode;
@@ -16,9 +16,9 @@ pub struct BenchArgs {
     /// Seconds of tracing, over all repeats.
     #[arg(long, value_name = "S", default_value_t = 3.0)]
     pub seconds: f64,
-    /// Photon model: dweet, cube, ideal or fast.
-    #[arg(long, value_name = "MODEL", default_value = "fast")]
-    pub model: String,
+    /// Photon model.
+    #[arg(long, value_name = "MODEL", value_enum, default_value = "fast")]
+    pub model: crate::cli::model_arg::ModelArg,
     /// Worker threads (default: all cores; the dweet model is sequential).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
@@ -46,12 +46,13 @@ impl BenchArgs {
             );
         }
         Ok(BenchConfig {
-            model: ModelKind::parse(&self.model).context("--model")?,
+            model: self.model.0,
             seconds: self.seconds,
             threads: self.threads,
             scale: self.scale,
             repeats: self.repeats,
             frames: self.frames,
+            scalar: crate::cli::args::fast_scalar_from_env(),
         })
     }
 }
@@ -152,10 +153,9 @@ mod tests {
         );
         let e = parse(&["default"]).unwrap().config().unwrap_err();
         assert!(e.to_string().contains("photon"), "{e}");
-        assert!(parse(&["photon", "--model", "x"])
-            .unwrap()
-            .config()
-            .is_err());
+        assert!(parse(&["photon", "--model", "x"]).is_err());
+        let c = parse(&["photon", "--model", "dweet"]).unwrap().config().unwrap();
+        assert_eq!(c.model, ModelKind::Replay, "the old name is an alias");
         assert!(parse(&[]).is_err());
     }
 }

@@ -13,9 +13,9 @@ use std::process::ExitCode;
 /// `dweet brdf`.
 #[derive(Debug, Clone, ClapArgs)]
 pub struct BrdfArgs {
-    /// Photon model: dweet, cube or ideal.
-    #[arg(long, value_name = "MODEL", default_value = "ideal")]
-    pub model: String,
+    /// Photon model.
+    #[arg(long, value_name = "MODEL", value_enum, default_value = "ideal")]
+    pub model: crate::cli::model_arg::ModelArg,
     /// Incidence ωi in degrees from the normal (0 to 89.9).
     #[arg(long, value_name = "DEG", default_value_t = 0.0)]
     pub incidence: f64,
@@ -57,7 +57,7 @@ impl BrdfArgs {
             anyhow::bail!("--rattles must be at most 1000");
         }
         Ok(BrdfConfig {
-            model: ModelKind::parse(&self.model).context("--model")?,
+            model: self.model.0,
             incidence_deg: self.incidence,
             rattles: self.rattles,
             photons: self.photons,
@@ -255,7 +255,7 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("--normal"));
-        assert!(parse(&["--model", "x"]).unwrap().config().is_err());
+        assert!(parse(&["--model", "x"]).is_err());
         assert!(parse(&["--photons", "-3"]).is_err());
         let mut c = parse(&["--incidence", "95"]).unwrap().config().unwrap();
         assert!(brdf::measure(&c)

@@ -23,9 +23,9 @@ pub struct ConvergeArgs {
     /// Stop after this many wall seconds of `u(t)` calls.
     #[arg(long, value_name = "S")]
     pub seconds: f64,
-    /// Photon model: dweet (faithful), cube, ideal, or any other the build has.
-    #[arg(long, value_name = "MODEL", default_value = "dweet")]
-    pub model: String,
+    /// Photon model.
+    #[arg(long, value_name = "MODEL", value_enum, default_value = "replay")]
+    pub model: crate::cli::model_arg::ModelArg,
     /// Worker threads (default: all cores). The rows' errors do not depend on it.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
@@ -43,8 +43,8 @@ pub struct ConvergeArgs {
     pub ref_photons: u64,
     /// Judge against this model's reference instead of the run's own (e.g. the dweet model
     /// against ideal, to measure its bias).
-    #[arg(long, value_name = "MODEL")]
-    pub against: Option<String>,
+    #[arg(long, value_name = "MODEL", value_enum)]
+    pub against: Option<crate::cli::model_arg::ModelArg>,
     /// Where references are cached (default: $DWEET_CACHE_DIR, $XDG_CACHE_HOME/dweet,
     /// ~/.cache/dweet, or target/dweet-cache).
     #[arg(long, value_name = "DIR")]
@@ -95,11 +95,8 @@ impl ConvergeArgs {
                 bail!("--target must be a positive relative RMSE such as 0.02, not {t}");
             }
         }
-        let model = ModelKind::parse(&self.model).context("--model")?;
-        let against = match &self.against {
-            Some(m) => ModelKind::parse(m).context("--against")?,
-            None => model,
-        };
+        let model = self.model.0;
+        let against = self.against.map_or(model, |m| m.0);
         let cfg = ConvergeConfig {
             model,
             scale: self.scale,
@@ -114,7 +111,8 @@ impl ConvergeArgs {
             &crate::Settings::new()
                 .with("scale", self.scale)
                 .with("photons", self.photons),
-        )?;
+        )
+        .map_err(|e| anyhow::anyhow!("{}", crate::cli::with_flags(&e)))?;
         let key = RefKey::new(against, self.scale, self.photons, self.ref_photons)?;
         Ok((cfg, key))
     }
@@ -384,7 +382,6 @@ mod tests {
             (&["default", "--seconds", "1"][..], "only photon"),
             (&["nope", "--seconds", "1"][..], "nope"),
             (&["photon", "--seconds=-1"][..], "--seconds"),
-            (&["photon", "--seconds", "1", "--model", "x"][..], "--model"),
             (&["photon", "--seconds", "1", "--scale", "0"][..], "--scale"),
             (
                 &["photon", "--seconds", "1", "--photons", "0"][..],
@@ -395,6 +392,7 @@ mod tests {
                 "--target",
             ),
         ] {
+            assert!(parse(&["photon", "--seconds", "1", "--model", "x"]).is_err());
             let e = parse(args).unwrap().config().unwrap_err();
             assert!(format!("{e:#}").contains(needle), "{args:?}: {e:#}");
         }

@@ -10,6 +10,7 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod model_arg;
 pub mod verify;
 
 use crate::registry;
@@ -28,10 +29,22 @@ pub fn main() -> ExitCode {
             if is_broken_pipe(&err) {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("dweet: {err:#}");
+            eprintln!("dweet: {}", with_flags(&err));
             ExitCode::from(2)
         }
     }
+}
+
+/// The error chain as `{err:#}` prints it, with the library's setting errors spelled as the
+/// flags that set them (`scale must be ...` → `--scale must be ...`).
+pub fn with_flags(err: &anyhow::Error) -> String {
+    err.chain()
+        .map(|e| match e.downcast_ref::<crate::photon::SettingError>() {
+            Some(s) => s.with_flag(),
+            None => e.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(": ")
 }
 
 fn is_broken_pipe(err: &anyhow::Error) -> bool {
@@ -88,6 +101,9 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
         }
     };
     let mut runner = crate::Runner::new(dweet);
+    for note in runner.take_notes() {
+        eprintln!("dweet: {name}: {note}");
+    }
     let mut out = std::io::stdout().lock();
     let mut print_err = None;
     crate::capture::capture(&mut runner, &name, &frames, &a.out, a.raw, |p| {
@@ -103,9 +119,19 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
 
 #[cfg(feature = "window")]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
+    let mut settings = a.dweet.settings();
+    if a.name == "photon" {
+        // The live window's photon dweet: the dweet's own look on every core, at the window's
+        // size, unless the flags say otherwise (`--model replay --scale 1` is the JavaScript).
+        for (k, v) in crate::photon::LIVE_DEFAULTS {
+            if settings.get_str(k).is_none() {
+                settings.set(k, v);
+            }
+        }
+    }
     let mut opts = crate::window::WindowOptions {
         name: a.name.clone(),
-        settings: a.dweet.settings(),
+        settings,
         frames: a.frames,
         paused: a.paused,
     };

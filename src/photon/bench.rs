@@ -35,6 +35,8 @@ pub struct BenchConfig {
     pub repeats: u32,
     /// Headless frames timed for [`BenchResult::frame_ms`] (from frame 0, as a capture runs).
     pub frames: u32,
+    /// The fast model photon by photon, not in AVX2 lanes ([`Config::scalar`]).
+    pub scalar: bool,
 }
 
 impl Default for BenchConfig {
@@ -46,6 +48,7 @@ impl Default for BenchConfig {
             scale: 1,
             repeats: 5,
             frames: 30,
+            scalar: false,
         }
     }
 }
@@ -186,11 +189,12 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         model: cfg.model,
         scale: cfg.scale,
         threads: cfg.threads,
+        scalar: cfg.scalar,
         ..Config::default()
     })?;
     // A chunk: a frame's photons for the sequential model, a few batches per thread otherwise.
     let chunk = match cfg.model {
-        ModelKind::Dweet => super::DEFAULT_PHOTONS,
+        ModelKind::Replay => super::DEFAULT_PHOTONS,
         _ => BATCH * 4 * d.threads() as u64,
     };
     d.trace(chunk); // warm-up: pool threads up, map pages touched
@@ -230,6 +234,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         model: cfg.model,
         scale: cfg.scale,
         threads: cfg.threads,
+        scalar: cfg.scalar,
         ..Config::default()
     })?;
     let mut cx = Context::new();
@@ -283,7 +288,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         samples,
         target_features: target_features(),
         kernel: match cfg.model {
-            ModelKind::Fast => crate::photon::models::fast::kernel(),
+            ModelKind::Fast => crate::photon::models::fast::kernel(cfg.scalar),
             m => m.name(),
         },
     })

@@ -21,7 +21,7 @@
 use super::march::{fly, End, Event, Limits, Stepper};
 use super::models::PhotonRng;
 use super::models::{
-    cube::CubeModel, dweet::DweetModel, fast::FastModel, ideal::IdealModel, Model, ModelKind,
+    cube::CubeModel, replay::ReplayModel, fast::FastModel, ideal::IdealModel, Model, ModelKind,
 };
 use super::scene::Vec3;
 use serde::Serialize;
@@ -236,7 +236,7 @@ pub fn measure(cfg: &BrdfConfig) -> anyhow::Result<BrdfResult> {
     let mut attempts = [0u64; ESCAPE_BINS];
     let mut escapes = [0u64; ESCAPE_BINS];
     let (mut hits, mut corners) = (0u64, 0u64);
-    let mut dweet = DweetModel::new();
+    let mut dweet = ReplayModel::new();
     for i in 0..cfg.photons {
         let mut rng = PhotonRng::new(cfg.seed ^ STREAM, i);
         let phi = std::f64::consts::TAU * rng.unit();
@@ -254,7 +254,7 @@ pub fn measure(cfg: &BrdfConfig) -> anyhow::Result<BrdfResult> {
         start[t1] = 128.0 * rng.unit();
         start[t2] = 128.0 * rng.unit();
         let shot = match cfg.model {
-            ModelKind::Dweet => {
+            ModelKind::Replay | ModelKind::Chains => {
                 dweet.t = crate::clock::t_of(i / 8320);
                 shoot(&mut dweet, solid, start, step, limits)
             }
@@ -366,7 +366,7 @@ pub fn direct_light(model: ModelKind, photons: u64, height: f64, seed: u64) -> V
         max_steps: 1 << 20,
     };
     let mut landed = [0u64; 7];
-    let mut dweet = DweetModel::new();
+    let mut dweet = ReplayModel::new();
     let mut ring_of = |p: Vec3| {
         let r = (p[0] * p[0] + p[2] * p[2]).sqrt();
         let theta = r.atan2(p[1]).to_degrees();
@@ -390,7 +390,7 @@ pub fn direct_light(model: ModelKind, photons: u64, height: f64, seed: u64) -> V
             Some((f, at))
         };
         let out = match model {
-            ModelKind::Dweet => {
+            ModelKind::Replay | ModelKind::Chains => {
                 dweet.t = crate::clock::t_of(i / 8320);
                 let o = f(&mut dweet);
                 if let Some((fl, _)) = o {

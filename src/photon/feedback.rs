@@ -20,7 +20,7 @@
 //! every new Z in a frame is the same number, and the steps collapse onto (z, z, z).
 
 use super::march::{fly, Limits, Stepper};
-use super::models::dweet::{DweetModel, FIRST_STEP};
+use super::models::replay::{ReplayModel, FIRST_STEP};
 use super::scene::{solid_js_fast, Scene, Vec3};
 
 /// Histogram bins of the chi-square.
@@ -48,7 +48,7 @@ pub struct Sample {
 }
 
 struct Recorder<'a> {
-    m: DweetModel,
+    m: ReplayModel,
     out: &'a mut Vec<f64>,
 }
 
@@ -66,7 +66,7 @@ impl Stepper for Recorder<'_> {
 pub fn sample(t0: f64, frames: u64, per_frame: u64) -> Sample {
     let light = Scene::dweet().light;
     let mut z = Vec::new();
-    let mut m = DweetModel::new();
+    let mut m = ReplayModel::new();
     let mut starts = Vec::new();
     let mut capped = 0;
     for n in 0..frames {
@@ -299,7 +299,7 @@ mod tests {
         // And the formula on uniformly random angles follows it, not the uniform bins.
         let mut r = crate::photon::models::PhotonRng::new(0, 4);
         let z: Vec<f64> = (0..2_000_000)
-            .map(|_| crate::photon::models::dweet::frac((r.unit() * 1e3).sin() * 1e4))
+            .map(|_| crate::photon::models::replay::frac((r.unit() * 1e3).sin() * 1e4))
             .collect();
         assert!(chi_square(&z, &p) < chi_square_limit(63));
         assert!(chi_square(&z, &UNIFORM) > chi_square_limit(63));

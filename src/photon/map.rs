@@ -35,6 +35,7 @@ pub trait CellMap: Send + Sync + std::fmt::Debug {
         Batch {
             indices: Vec::new(),
             cells: hits,
+            skipped: 0,
         }
     }
     /// Adds one count for every landing of every batch, in any order (the counts are the same
@@ -62,6 +63,59 @@ pub trait CellMap: Send + Sync + std::fmt::Debug {
     fn grid_index(&self) -> Option<GridIndex> {
         None
     }
+    /// The count each pixel of `table` shows (0 for a pixel that shows no cell), into `out`
+    /// (cleared first): what the pixel pass reads. By default a [`get`](Self::get) per pixel;
+    /// a map that knows the pixels' slots ([`super::visible::VisibleMap`]) reads them directly.
+    fn pixel_counts(&self, table: &super::camera::CameraTable, out: &mut Vec<u32>) {
+        pixel_counts_by_cell(self, table, out)
+    }
+    /// The map as a [`super::visible::VisibleMap`], if it is one (the pixel pass reads its
+    /// pixels' slots).
+    fn as_visible(&self) -> Option<&super::visible::VisibleMap> {
+        None
+    }
+}
+
+/// [`CellMap::pixel_counts`] by a [`CellMap::get`] per pixel.
+pub fn pixel_counts_by_cell<M: CellMap + ?Sized>(
+    map: &M,
+    table: &super::camera::CameraTable,
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    out.extend(table.cells.iter().map(|c| c.map_or(0, |c| map.get(c))));
+}
+
+/// Adds one (saturating) to `counts[i]` for every index `i` of every batch, on the pool's
+/// threads without atomics: the counts are cut into one contiguous part per thread, and each
+/// thread adds the indices that fall in its own part, reading every batch's indices (a
+/// sequential read of 4 bytes a landing). Saturating adds of one, so the counts do not depend
+/// on the order. Returns the number of indices.
+pub fn add_indices(counts: &mut [u32], batches: &[Batch]) -> u64 {
+    use rayon::prelude::*;
+    let parts = rayon::current_num_threads().max(1);
+    let n: usize = batches.iter().map(|b| b.indices.len()).sum();
+    let chunk = counts.len().div_ceil(parts).max(1);
+    if parts == 1 || n < 4096 {
+        for i in batches.iter().flat_map(|b| &b.indices) {
+            let c = &mut counts[*i as usize];
+            *c = c.saturating_add(1);
+        }
+    } else {
+        counts
+            .par_chunks_mut(chunk)
+            .enumerate()
+            .for_each(|(k, part)| {
+                let base = (k * chunk) as u32;
+                for i in batches.iter().flat_map(|b| &b.indices) {
+                    let j = i.wrapping_sub(base) as usize;
+                    if j < part.len() {
+                        part[j] = part[j].saturating_add(1);
+                    }
+                }
+            });
+    }
+    n as u64
 }
 
 /// Where a [`DenseGrid`] keeps each cell: its key range and its row-major layout (x fastest).
@@ -89,13 +143,16 @@ impl GridIndex {
 }
 
 /// One traced batch's landings, prepared by a map ([`CellMap::prepare`]): grid indices for the
-/// cells a grid holds, cells for the rest.
+/// cells a grid holds, cells for the rest, and how many landings the map does not store.
 #[derive(Debug, Clone, Default)]
 pub struct Batch {
-    /// Indices into the grid that prepared the batch.
+    /// Indices into the map that prepared the batch.
     pub indices: Vec<u32>,
     /// Cells counted one by one.
     pub cells: Vec<Cell>,
+    /// Landings the map counts in its total only (cells no pixel reads, for a
+    /// [`super::visible::VisibleMap`]).
+    pub skipped: u64,
 }
 
 /// The largest dense grid, in bytes, before the map falls back to a hash map.
@@ -191,6 +248,7 @@ impl CellMap for DenseGrid {
         let mut b = Batch {
             indices: Vec::with_capacity(hits.len()),
             cells: Vec::new(),
+            skipped: 0,
         };
         for c in hits {
             match self.index(c) {
@@ -201,35 +259,10 @@ impl CellMap for DenseGrid {
         b
     }
 
-    /// On the pool's threads, without atomics: the grid is cut into one contiguous part per
-    /// thread, and each thread adds the landings that fall in its own part, reading every
-    /// batch's indices (a sequential read of 4 bytes a landing). Saturating adds of one, so the
-    /// counts do not depend on the order. The cells outside the grid follow, in order.
+    /// On the pool's threads, without atomics ([`add_indices`]); the cells outside the grid
+    /// follow, in order.
     fn add_batches(&mut self, batches: &[Batch]) {
-        use rayon::prelude::*;
-        let parts = rayon::current_num_threads().max(1);
-        let n: usize = batches.iter().map(|b| b.indices.len()).sum();
-        let chunk = self.counts.len().div_ceil(parts).max(1);
-        if parts == 1 || n < 4096 {
-            for i in batches.iter().flat_map(|b| &b.indices) {
-                let c = &mut self.counts[*i as usize];
-                *c = c.saturating_add(1);
-            }
-        } else {
-            self.counts
-                .par_chunks_mut(chunk)
-                .enumerate()
-                .for_each(|(k, part)| {
-                    let base = (k * chunk) as u32;
-                    for i in batches.iter().flat_map(|b| &b.indices) {
-                        let j = i.wrapping_sub(base) as usize;
-                        if j < part.len() {
-                            part[j] = part[j].saturating_add(1);
-                        }
-                    }
-                });
-        }
-        self.total += n as u64;
+        self.total += add_indices(&mut self.counts, batches);
         for c in batches.iter().flat_map(|b| &b.cells) {
             self.add(*c);
         }

@@ -48,13 +48,13 @@ impl Default for Tone {
 }
 
 impl Tone {
-    /// A tone curve; an error naming the flag when a value is not a positive finite number.
+    /// A tone curve; an error naming the setting when a value is not a positive finite number.
     pub fn new(exposure: f64, gamma: f64) -> Result<Tone> {
         if !(exposure.is_finite() && exposure > 0.0) {
-            bail!("--exposure must be a positive number, not {exposure}");
+            bail!("exposure must be a positive number, not {exposure}");
         }
         if !(gamma.is_finite() && gamma > 0.0) {
-            bail!("--gamma must be a positive number, not {gamma}");
+            bail!("gamma must be a positive number, not {gamma}");
         }
         Ok(Tone { exposure, gamma })
     }
@@ -122,6 +122,73 @@ pub fn ink(px: &mut tiny_skia::PremultipliedColorU8, v: f64) {
     *px = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a).unwrap_or(*px);
 }
 
+/// The alpha [`ink`] writes for each count, for one frame's tone, photons and scale: the
+/// counts at which each alpha level starts, found once per frame by bisection on
+/// [`Tone::value`] itself, so a pixel's alpha is a table look-up that gives exactly
+/// `alpha_of(tone.value(count, photons, scale))` (tested), without a `powf` per pixel.
+#[derive(Debug, Clone)]
+pub struct AlphaTable {
+    /// `starts[a]`: the least count whose alpha is at least `a` (`u64::MAX` past the last).
+    starts: [u64; 257],
+    /// `value(count) = (count * factor)^(1/gamma)` before the clamp, for the first guess.
+    factor: f64,
+    inv_gamma: f64,
+}
+
+impl AlphaTable {
+    /// The table for `tone` after `photons` photons at `scale`.
+    pub fn new(tone: &Tone, photons: u64, scale: u32) -> AlphaTable {
+        let alpha = |c: u64| alpha_of(tone.value(c.min(u32::MAX as u64) as u32, photons, scale)) as usize;
+        let mut starts = [u64::MAX; 257];
+        starts[0] = 0;
+        for (a, start) in starts.iter_mut().enumerate().take(256).skip(1) {
+            // The least count in 0..=u32::MAX with alpha >= a, if any.
+            let (mut lo, mut hi) = (0u64, u32::MAX as u64 + 1);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if alpha(mid) >= a {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *start = if lo > u32::MAX as u64 { u64::MAX } else { lo };
+        }
+        let k = scale as f64;
+        let factor = if photons == 0 {
+            0.0
+        } else {
+            tone.exposure * DWEET_PHOTONS_PER_SECOND / photons as f64 * k * k / 49.0
+        };
+        AlphaTable {
+            starts,
+            factor,
+            inv_gamma: 1.0 / tone.gamma,
+        }
+    }
+
+    /// The alpha of a cell with `count` photons: a guess from the curve in f32, corrected
+    /// against the table.
+    #[inline]
+    pub fn alpha(&self, count: u32) -> u8 {
+        let c = count as u64;
+        let x = (count as f64 * self.factor) as f32;
+        let v = if self.inv_gamma == 0.5 {
+            x.sqrt()
+        } else {
+            x.powf(self.inv_gamma as f32)
+        };
+        let mut a = ((v.clamp(0.0, 1.0) * 255.0).round() as usize).min(255);
+        while a > 0 && c < self.starts[a] {
+            a -= 1;
+        }
+        while a < 255 && c >= self.starts[a + 1] {
+            a += 1;
+        }
+        a as u8
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,6 +214,29 @@ mod tests {
         // Four times the cells per area at scale 2: a quarter of the count, same grey.
         assert_eq!(t.value(100, photons, 2), t.value(400, photons, 1));
         assert!(Tone::new(0.0, 2.0).is_err() && Tone::new(1.0, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn alpha_table_is_the_curve() {
+        let mut r = crate::photon::models::PhotonRng::new(3, 4);
+        for (tone, photons, scale) in [
+            (Tone::default(), 8320 * 600, 1),
+            (Tone::default(), 1, 15),
+            (Tone::default(), 0, 1),
+            (Tone::new(2.5, 1.7).unwrap(), 123_456_789, 4),
+            (Tone::new(0.3, 2.0).unwrap(), 10_000_000_000, 15),
+        ] {
+            let t = AlphaTable::new(&tone, photons, scale);
+            let mut counts: Vec<u32> = (0..5000).chain([u32::MAX, u32::MAX - 1]).collect();
+            counts.extend((0..20_000).map(|_| (r.next_u64() >> (r.next_u64() % 64)) as u32));
+            for s in t.starts.iter().filter(|&&s| s < u32::MAX as u64) {
+                counts.extend([*s as u32, (*s as u32).saturating_sub(1), *s as u32 + 1]);
+            }
+            for c in counts {
+                let want = alpha_of(tone.value(c, photons, scale));
+                assert_eq!(t.alpha(c), want, "{tone:?} {photons} {scale} count {c}");
+            }
+        }
     }
 
     #[test]

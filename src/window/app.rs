@@ -193,6 +193,11 @@ impl App {
         let Some(visible) = self.view.as_ref().map(|v| v.size.is_some()) else {
             return; // a redraw before `resumed` or after `suspended`: nothing to draw into
         };
+        if let Some((w, h)) = self.view.as_ref().and_then(|v| v.size) {
+            if let Some((_, _, fw, _)) = crate::display::letterbox(w.get(), h.get()) {
+                self.session.set_view_width(fw);
+            }
+        }
         let now = Instant::now();
         let had_keys = self.session.has_queued();
         let done = self.session.frame(now, visible);

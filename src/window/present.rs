@@ -3,13 +3,14 @@
 //! The faithful path is [`crate::display::render_frame`] at the letterboxed size, then
 //! [`crate::display::blit_letterboxed`]: two tiny-skia compositing passes into a frame-sized
 //! pixmap, then a copy. When the canvas is shown at its own size (a 1920-wide canvas in a
-//! 1920x1080 frame: a fullscreen window on a 1080p screen) and has no CSS filter, that is just
-//! "the pixels over the background over white", which [`draw`] does in one pass straight into
-//! the `0RGB` buffer: measured in a release build on this project's loaded 2-core machine,
+//! 1920x1080 frame: a fullscreen window on a 1080p screen) and no CSS filter mixes channels, that is just
+//! "the pixels over the background over white", through the filter when it acts on each channel
+//! alone (`invert`, `brightness`, `contrast`: the photon dweet at scale 15 in a 1080p window),
+//! which [`draw`] does in one pass straight into the `0RGB` buffer: measured in a release build on this project's loaded 2-core machine,
 //! 5.5 ms instead of 40 ms a frame at 1920x1080, the difference between 60 Hz and 25 Hz. It is a named
 //! choice for speed that gives the same pixels (tested: identical on a white background, at
 //! most 1 level apart on a coloured one, from rounding). Scaled frames take the faithful path:
-//! a hand-written bilinear scaler was tried and was no faster than tiny-skia's. They render
+//! [`crate::display::render_frame_into`], whose bilinear scaler is the fast path. They render
 //! into a frame pixmap the [`Presenter`] keeps between frames
 //! ([`crate::display::render_frame_into`]), instead of allocating (and page-faulting in) a new
 //! one each frame: 8 MB a frame at 1920x1080.
@@ -79,10 +80,11 @@ impl Presenter {
         let Some((ox, oy, fw, fh)) = letterbox(w, h) else {
             return;
         };
-        match x.pixmap() {
-            Some(src) if src.width() == fw && x.style().filters.is_empty() => {
+        let lut = crate::display::channel_table(x.style());
+        match (x.pixmap(), lut) {
+            (Some(src), Some(lut)) if src.width() == fw => {
                 buf.fill(WHITE);
-                draw_unscaled(x, src, buf, w as usize, (ox as usize, oy as usize), fh);
+                draw_unscaled(x, src, &lut, buf, w as usize, (ox as usize, oy as usize), fh);
             }
             _ => {
                 let fits = |p: &Pixmap| (p.width(), p.height()) == (fw, fh);
@@ -116,10 +118,12 @@ fn div255(v: u32) -> u32 {
 }
 
 /// The canvas at scale 1, top-aligned and cropped to the frame's height `fh`, over its CSS
-/// background over the page's white.
+/// background over the page's white, through its filters' per-channel table `lut` (identity
+/// for no filter; `invert` for the photon dweet).
 fn draw_unscaled(
     x: &Context,
     src: &tiny_skia::Pixmap,
+    lut: &[u8; 256],
     buf: &mut [u32],
     stride: usize,
     (ox, oy): (usize, usize),
@@ -135,10 +139,8 @@ fn draw_unscaled(
         for (d, p) in out.iter_mut().zip(row.chunks_exact(4)) {
             // Premultiplied over the opaque background: c + back * (255 - alpha) / 255.
             let k = 255 - p[3] as u32;
-            let r = (p[0] as u32 + div255(back[0] * k)).min(255);
-            let g = (p[1] as u32 + div255(back[1] * k)).min(255);
-            let b = (p[2] as u32 + div255(back[2] * k)).min(255);
-            *d = (r << 16) | (g << 8) | b;
+            let c = |i: usize| lut[(p[i] as u32 + div255(back[i] * k)).min(255) as usize] as u32;
+            *d = (c(0) << 16) | (c(1) << 8) | c(2);
         }
     }
 }

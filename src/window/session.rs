@@ -37,8 +37,15 @@ pub const MAX_QUEUED: usize = 4096;
 /// The site's message when a frame runs past the time limit.
 pub const TIMED_OUT: &str = "Frame timed out, paused dweet.";
 
-/// Time kept back from each frame's budget for scaling and presenting the canvas.
-pub const PRESENT_RESERVE: Duration = Duration::from_millis(3);
+/// Time kept back from each frame's budget for scaling and presenting the canvas, at least:
+/// the session measures how long presenting takes ([`Session::shown`]) and keeps back that
+/// (its slowest recent value) plus [`FRAME_SLACK`].
+pub const PRESENT_RESERVE: Duration = Duration::from_millis(1);
+
+/// Time kept back from each frame's budget besides presenting, for waking up late and for
+/// the last piece of a dweet's work running over: so that `u` and presenting end inside the
+/// 1/60 s frame and the site's pace of 60 calls a second holds.
+pub const FRAME_SLACK: Duration = Duration::from_micros(2500);
 
 /// One dweet running live: its runner, pause state, speed and pending keys.
 #[derive(Debug)]
@@ -58,6 +65,10 @@ pub struct Session {
     frames: Option<u64>,
     in_u: Duration,
     error_lines: u64,
+    /// When the last frame's calls ended (presenting starts then).
+    calls_ended: Option<Instant>,
+    /// How long presenting took, recently (the slowest, decaying).
+    present: Duration,
 }
 
 /// What [`Session::frame`] did.
@@ -96,6 +107,8 @@ impl Session {
             frames,
             in_u: Duration::ZERO,
             error_lines: 0,
+            calls_ended: None,
+            present: Duration::ZERO,
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -160,7 +173,19 @@ impl Session {
                 }
             }
         }
+        self.calls_ended = Some(Instant::now());
         done
+    }
+
+    /// Tells the dweet the width its canvas is shown at (the letterboxed frame's).
+    pub fn set_view_width(&mut self, width: u32) {
+        self.runner.set_view_width(width);
+    }
+
+    /// The time kept back from the frame for presenting it: the measured present time (see
+    /// [`shown`](Self::shown)), at least [`PRESENT_RESERVE`], plus [`FRAME_SLACK`].
+    pub fn present_reserve(&self) -> Duration {
+        self.present.max(PRESENT_RESERVE) + FRAME_SLACK
     }
 
     fn apply(&mut self, action: Action, deadline: Instant, now: Instant) -> u32 {
@@ -227,9 +252,12 @@ impl Session {
     fn call_with_share(&mut self, deadline: Instant, calls_left: u32) -> FrameReport {
         let left = deadline
             .saturating_duration_since(Instant::now())
-            .saturating_sub(PRESENT_RESERVE);
+            .saturating_sub(self.present_reserve());
         self.runner.set_live_budget(Some(left / calls_left.max(1)));
         let r = self.runner.step();
+        for note in self.runner.take_notes() {
+            eprintln!("dweet: {}: {note}", self.name);
+        }
         self.in_u += r.elapsed;
         self.report(&r);
         r
@@ -277,7 +305,17 @@ impl Session {
     }
 
     /// Records that a frame was shown at `now` (for the fps and time-in-`u` meters).
+    /// The time from the end of the frame's calls to `now` is the present time the next
+    /// frames' budgets keep back: a slower present is followed at once, a faster one slowly.
     pub fn shown(&mut self, now: Instant) {
+        if let Some(end) = self.calls_ended.take() {
+            let p = now.saturating_duration_since(end);
+            self.present = if p > self.present {
+                p
+            } else {
+                (self.present * 15 + p) / 16
+            };
+        }
         let in_u = std::mem::take(&mut self.in_u);
         if !self.paused {
             self.meter.shown(now, in_u);
@@ -522,9 +560,17 @@ mod tests {
         s.frame(Instant::now(), true);
         let b = seen.get().expect("a budget was passed");
         assert!(
-            b <= FRAME_PERIOD - PRESENT_RESERVE && b > Duration::from_millis(1),
+            b <= FRAME_PERIOD - PRESENT_RESERVE - FRAME_SLACK && b > Duration::from_millis(1),
             "{b:?}"
         );
+        // A slow present (8 ms here) is kept back from the next frames' budgets.
+        let t = Instant::now();
+        s.calls_ended = Some(t);
+        s.shown(t + Duration::from_millis(8));
+        assert_eq!(s.present_reserve(), Duration::from_millis(8) + FRAME_SLACK);
+        s.frame(s.next_due().unwrap(), true);
+        let b = seen.get().unwrap();
+        assert!(b <= FRAME_PERIOD - Duration::from_millis(8) - FRAME_SLACK, "{b:?}");
     }
 
     #[test]

@@ -146,8 +146,8 @@ pub fn first_landing(scene: &Scene, p: Vec3, inv: Vec3) -> f64 {
 }
 
 /// Traces photons `from..to` of the fast model the fastest exact way this CPU has:
-/// [`fast_x4`](super::fast_x4), four photons at a time, when it has AVX2 and the environment
-/// variable `DWEET_FAST_SCALAR` is not set; else [`trace_range`], photon by photon. The same
+/// [`fast_x4`](super::fast_x4), four photons at a time, when it has AVX2 and `scalar` is false
+/// ([`crate::photon::Config::scalar`]); else [`trace_range`], photon by photon. The same
 /// landings, steps and caps either way; only the order of `hits` differs.
 pub fn trace(
     scene: &Scene,
@@ -155,31 +155,28 @@ pub fn trace(
     from: u64,
     to: u64,
     limits: Limits,
+    scalar: bool,
     hits: &mut Vec<Cell>,
 ) -> Tally {
     #[cfg(target_arch = "x86_64")]
-    if !scalar_forced() {
+    if !scalar {
         if let Some(t) = super::fast_x4::trace_range(scene, seed, from, to, limits, hits) {
             return t;
         }
     }
+    let _ = scalar;
     trace_range(scene, seed, from, to, limits, hits)
 }
 
 /// Which loop [`trace`] runs on this machine: `"fast_x4 (AVX2 lanes)"` or
-/// `"fast (photon by photon)"` (no AVX2, or `DWEET_FAST_SCALAR` set). Printed by `dweet bench`.
-pub fn kernel() -> &'static str {
+/// `"fast (photon by photon)"` (no AVX2, or `scalar` asked for). Printed by `dweet bench`.
+pub fn kernel(scalar: bool) -> &'static str {
     #[cfg(target_arch = "x86_64")]
-    if !scalar_forced() && super::fast_x4::available() {
+    if !scalar && super::fast_x4::available() {
         return "fast_x4 (AVX2 lanes)";
     }
+    let _ = scalar;
     "fast (photon by photon)"
-}
-
-/// Whether `DWEET_FAST_SCALAR` asks for the photon-by-photon loop (read once).
-pub fn scalar_forced() -> bool {
-    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *FORCED.get_or_init(|| std::env::var_os("DWEET_FAST_SCALAR").is_some_and(|v| !v.is_empty()))
 }
 
 /// Traces photons `from..to` of the fast model in the scene's room, pushing the cell of every

@@ -1,9 +1,12 @@
 //! The photon models: how a photon leaves the light and how it picks a new step when it lands
 //! inside a surface. One file per model, all behind [`Model`]:
 //!
-//! - [`dweet`]: the dweet's own, operation by operation: a cube step whose Z alone is new at each
-//!   landing (the old Z and Y move to Y and X), from a feedback PRNG of `t` and the photon's X;
-//!   the step a photon ends with is the next photon's first step.
+//! - [`replay`]: the JavaScript replayed operation by operation: a cube step whose Z alone is new
+//!   at each landing (the old Z and Y move to Y and X), from a feedback PRNG of `t` and the
+//!   photon's X; the step a photon ends with is the next photon's first step.
+//! - [`chains`]: the replay's physics (the same cube step, cycling and feedback PRNG) in
+//!   independent chains, one per slice of the photons, each with its own `t` offset, traced on
+//!   every core with flights solved in closed form: the dweet's own look, fast.
 //! - [`cube`]: a fresh point in the cube [-1,1)³ at each landing, from a good PRNG seeded per
 //!   photon: the dweet's step shape without its shortcuts.
 //! - [`ideal`]: a unit step in a uniformly random direction, with a uniformly random depth at
@@ -16,13 +19,15 @@
 //!
 //! Comparing them measures what each shortcut costs (`dweet brdf`).
 
+pub mod chains;
 pub mod cube;
-pub mod dweet;
 pub mod fast;
 #[cfg(target_arch = "x86_64")]
 pub mod fast_x4;
 pub mod ideal;
+pub mod kind;
 pub mod lanes;
+pub mod replay;
 
 pub use super::march::Stepper;
 use super::scene::Vec3;
@@ -33,61 +38,7 @@ pub trait Model: Stepper {
     fn emit(&mut self) -> (Vec3, Vec3);
 }
 
-/// Which model, by name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum ModelKind {
-    /// The faithful model.
-    #[default]
-    Dweet,
-    /// Cube steps, good PRNG.
-    Cube,
-    /// Unit-sphere steps, uniform depth, good PRNG.
-    Ideal,
-    /// `ideal` with closed-form flights: the fast path.
-    Fast,
-    /// `ideal` marched in f32 lanes.
-    Lanes,
-}
-
-impl ModelKind {
-    /// Every model, in `--model` help order.
-    pub const ALL: [ModelKind; 5] = [
-        ModelKind::Dweet,
-        ModelKind::Cube,
-        ModelKind::Ideal,
-        ModelKind::Fast,
-        ModelKind::Lanes,
-    ];
-
-    /// The model's name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Dweet => "dweet",
-            ModelKind::Cube => "cube",
-            ModelKind::Ideal => "ideal",
-            ModelKind::Fast => "fast",
-            ModelKind::Lanes => "lanes",
-        }
-    }
-
-    /// Parses a model name, with an error that lists the names.
-    pub fn parse(s: &str) -> anyhow::Result<ModelKind> {
-        ModelKind::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                anyhow::anyhow!(
-                    "unknown model {s:?}: the models are dweet, cube, ideal, fast, lanes"
-                )
-            })
-    }
-}
-
-impl std::fmt::Display for ModelKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+pub use kind::ModelKind;
 
 /// The good PRNG of the clean models: xoshiro256++ seeded per photon, so photon `index` gets
 /// the same numbers whichever thread traces it.
@@ -170,17 +121,6 @@ impl PhotonRng {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn names_round_trip() {
-        for m in ModelKind::ALL {
-            assert_eq!(ModelKind::parse(m.name()).unwrap(), m);
-        }
-        assert!(ModelKind::parse("quick")
-            .unwrap_err()
-            .to_string()
-            .contains("ideal"));
-    }
 
     #[test]
     fn rng_is_rand_xoshiros() {

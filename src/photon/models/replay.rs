@@ -45,30 +45,30 @@ pub fn frac(v: f64) -> f64 {
 
 /// The dweet model: the clock and the step carried from one photon to the next.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DweetModel {
+pub struct ReplayModel {
     /// The `t` of the current `u(t)` call.
     pub t: f64,
     /// The step the next photon starts with (`a`, `b`, `z`).
     pub carry: Vec3,
 }
 
-impl DweetModel {
+impl ReplayModel {
     /// The state after `t||(a=b=z=.5)` at t = 0.
     pub fn new() -> Self {
-        DweetModel {
+        ReplayModel {
             t: 0.0,
             carry: FIRST_STEP,
         }
     }
 }
 
-impl Default for DweetModel {
+impl Default for ReplayModel {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl Stepper for DweetModel {
+impl Stepper for ReplayModel {
     #[inline]
     fn redirect(&mut self, pos: Vec3, step: Vec3) -> Vec3 {
         // a=b, b=z, z=S(X*1e3+t)*1e4%1
@@ -78,7 +78,7 @@ impl Stepper for DweetModel {
     }
 }
 
-impl Model for DweetModel {
+impl Model for ReplayModel {
     fn emit(&mut self) -> (Vec3, Vec3) {
         ([0.0; 3], self.carry)
     }
@@ -120,7 +120,7 @@ mod tests {
 
     #[test]
     fn cycles_y_and_z_into_x_and_y() {
-        let mut m = DweetModel {
+        let mut m = ReplayModel {
             t: 1.5,
             carry: FIRST_STEP,
         };

@@ -1,0 +1,544 @@
+//! [`PhotonDweet`], the photon dweet as a [`Dweet`]: its scene, camera table, map and photon
+//! state, what one `u(t)` call does headless and live, and the pixel pass.
+//!
+//! Each headless `u(t)` call traces a fixed number of photons ([`Config::photons`]) and
+//! redraws every pixel. With the `replay` model at scale 1, the default photon count and the
+//! default tone, a frame is the JavaScript's, operation by operation: photon `i` is traced just
+//! before pixel `i` is read, and the pixel is inked with the JavaScript's own height. Otherwise
+//! all photons are traced first and the pixels are written straight into the pixmap, through an
+//! [`AlphaTable`] (the tone curve's alpha per count, exact, without a `powf` per pixel), rows
+//! in parallel.
+//!
+//! In a live window ([`Dweet::set_live_budget`]) a frame spends the time it is given on
+//! photons, less the time its last pixel pass took, in chunks sized from the measured rate to
+//! fill half the time left each, so it converges as fast as the machine allows and hands the
+//! frame back on time; headless frames never do, so they depend only on the frame number and
+//! the settings.
+
+use super::batches::{self, BATCH};
+use super::camera::{self, CameraTable};
+use super::config::Config;
+use super::map::{self, CellMap};
+use super::march::{self, cell_of, fly, Event, Limits};
+use super::models::{
+    self, chains::Chains, cube::CubeModel, ideal::IdealModel, replay::ReplayModel, Model,
+    ModelKind,
+};
+use super::scene::{solid_js, solid_js_fast, Scene, Vec3};
+use super::tone::{self, AlphaTable};
+use super::visible::{VisibleMap, NO_SLOT};
+use super::{error, si};
+use crate::canvas::Context;
+use crate::dweet::Dweet;
+use anyhow::{Context as _, Result};
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// The photon dweet: its scene, camera table, map and photon state.
+#[derive(Debug)]
+pub struct PhotonDweet {
+    cfg: Config,
+    scene: Scene,
+    table: CameraTable,
+    map: Box<dyn CellMap>,
+    /// Why the map is not a dense grid or a visible map, if it is not.
+    pub map_note: Option<String>,
+    notes: Vec<String>,
+    replay: ReplayModel,
+    chains: Chains,
+    emitted: u64,
+    steps: u64,
+    capped: u64,
+    budget: Option<Duration>,
+    rate: f64,
+    trace_rate: f64,
+    draw_time: Duration,
+    pool: rayon::ThreadPool,
+    heights: Vec<f64>,
+    half: error::HalfSplit,
+}
+
+impl PhotonDweet {
+    /// A fresh dweet with these settings.
+    pub fn new(cfg: Config) -> Result<PhotonDweet> {
+        let scene = Scene::scaled(cfg.scale).ok_or_else(|| {
+            super::SettingError::new(
+                "scale",
+                format!(
+                    "must be 1 to {} (cells per unit; 15 gives a 1920-pixel-wide image), not {}",
+                    super::scene::MAX_SCALE,
+                    cfg.scale
+                ),
+            )
+        })?;
+        Self::with_scene(cfg, scene)
+    }
+
+    /// A fresh dweet in another scene (e.g. [`Scene::boxed`]); `cfg.scale` is not used. Only
+    /// the dweet's own scene ([`Scene::is_dweet`]) uses the bitwise solid test and can be
+    /// JavaScript-exact.
+    pub fn with_scene(cfg: Config, scene: Scene) -> Result<PhotonDweet> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(cfg.threads)
+            .build()
+            .context("building the thread pool")?;
+        let table = pool.install(|| {
+            if scene.is_dweet() {
+                camera::build(&scene, solid_js)
+            } else {
+                camera::build(&scene, |p| scene.solid(p))
+            }
+        });
+        let (map, map_note): (Box<dyn CellMap>, _) = if cfg.full_map() {
+            let (lo, hi) = scene.key_bounds(cfg.rattles as f64 + 2.0);
+            map::for_bounds(lo, hi)
+        } else {
+            (Box::new(VisibleMap::new(&table)), None)
+        };
+        let half = error::HalfSplit::new(&table);
+        Ok(PhotonDweet {
+            cfg,
+            scene,
+            table,
+            map,
+            notes: map_note.iter().cloned().collect(),
+            map_note,
+            replay: ReplayModel::new(),
+            chains: Chains::new(),
+            emitted: 0,
+            steps: 0,
+            capped: 0,
+            budget: None,
+            rate: 0.0,
+            trace_rate: 0.0,
+            draw_time: Duration::ZERO,
+            pool,
+            heights: Vec::new(),
+            half,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &Config {
+        &self.cfg
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The map so far.
+    pub fn map(&self) -> &dyn CellMap {
+        self.map.as_ref()
+    }
+
+    /// The pixel → cell table.
+    pub fn table(&self) -> &CameraTable {
+        &self.table
+    }
+
+    /// Photons emitted so far.
+    pub fn emitted(&self) -> u64 {
+        self.emitted
+    }
+
+    /// March steps taken so far by photons.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Photons stopped by the step cap so far.
+    pub fn capped(&self) -> u64 {
+        self.capped
+    }
+
+    /// The `v` of every pixel in the last JavaScript-exact frame (NaN where `fillRect` drew
+    /// nothing); empty if there was none.
+    pub fn js_heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    /// The step the next photon of the `replay` model starts with (`a`, `b`, `z`).
+    pub fn dweet_step(&self) -> Vec3 {
+        self.replay.carry
+    }
+
+    /// Sets the step the next photon of the `replay` model starts with (to test stiff steps).
+    pub fn set_dweet_step(&mut self, step: Vec3) {
+        self.replay.carry = step;
+    }
+
+    /// The window title's error estimate, computed now: the relative RMSE of the image as
+    /// measured by [`error::HalfSplit`] from the run itself (`None` before it has a snapshot).
+    pub fn error_estimate(&self) -> Option<f64> {
+        self.half.estimate(self.map.as_ref(), self.emitted)
+    }
+
+    /// Traces `n` more photons with the configured model.
+    pub fn trace(&mut self, n: u64) {
+        let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
+        let first = self.emitted;
+        let (steps, capped) = match self.cfg.model {
+            ModelKind::Replay => return self.trace_replay(n),
+            ModelKind::Chains => batches::trace_chains(
+                &self.pool,
+                self.map.as_mut(),
+                &mut self.chains,
+                (&scene, limits, self.replay.t),
+                first,
+                n,
+            ),
+            ModelKind::Cube => self.trace_scalar(n, CubeModel::new),
+            ModelKind::Ideal => self.trace_scalar(n, IdealModel::new),
+            ModelKind::Fast => {
+                let scalar = self.cfg.scalar;
+                #[cfg(target_arch = "x86_64")]
+                if let Some(g) = self.map.grid_index() {
+                    use models::fast_x4;
+                    if fast_x4::available() && !scalar {
+                        // The lanes write the grid's indices themselves (no prepare pass).
+                        let r = batches::trace_batches(
+                            &self.pool,
+                            self.map.as_mut(),
+                            first,
+                            n,
+                            |from, to, _| {
+                                let mut b = map::Batch {
+                                    indices: Vec::with_capacity(3 * (to - from) as usize),
+                                    ..map::Batch::default()
+                                };
+                                let t = fast_x4::trace_range_indexed(
+                                    &scene, seed, from, to, limits, g, &mut b,
+                                )
+                                .expect("AVX2 was checked");
+                                (b, t.steps, t.capped)
+                            },
+                        );
+                        self.tally(n, r);
+                        return;
+                    }
+                }
+                self.trace_hits(n, |from, to, hits| {
+                    let t = models::fast::trace(&scene, seed, from, to, limits, scalar, hits);
+                    (t.steps, t.capped)
+                })
+            }
+            ModelKind::Lanes => self.trace_hits(n, |from, to, hits| {
+                let t = models::lanes::trace_range(&scene, seed, from, to, limits, hits);
+                (t.steps, t.capped)
+            }),
+        };
+        self.tally(n, (steps, capped));
+    }
+
+    fn tally(&mut self, n: u64, (steps, capped): (u64, u64)) {
+        self.steps += steps;
+        self.capped += capped;
+        self.emitted += n;
+    }
+
+    fn limits(&self) -> Limits {
+        Limits {
+            rattles: self.cfg.rattles,
+            ..Limits::default()
+        }
+    }
+
+    /// The replay model: in order, each photon starting with the step the last one ended with.
+    fn trace_replay(&mut self, n: u64) {
+        if self.scene.is_dweet() {
+            self.trace_replay_with(n, solid_js_fast)
+        } else {
+            let s = self.scene;
+            self.trace_replay_with(n, move |p| s.solid(p))
+        }
+    }
+
+    fn trace_replay_with(&mut self, n: u64, solid: impl Fn(Vec3) -> bool + Copy) {
+        let limits = self.limits();
+        let light = self.scene.light;
+        for _ in 0..n {
+            let (off, step) = self.replay.emit();
+            let start = [light[0] + off[0], light[1] + off[1], light[2] + off[2]];
+            let map = &mut self.map;
+            let f = fly(solid, &mut self.replay, start, step, limits, |e| {
+                if let Event::Hit(p) = e {
+                    map.add(cell_of(p));
+                }
+                true
+            });
+            // A capped photon's step is near zero (or it is lost): carried on, it would cap
+            // every photon after it, as the JavaScript hangs. The chain restarts from the
+            // first step instead (a named departure; capped photons are counted).
+            self.replay.carry = if f.end == march::End::StepCap {
+                models::replay::FIRST_STEP
+            } else {
+                f.step
+            };
+            self.steps += f.steps;
+            self.capped += (f.end == march::End::StepCap) as u64;
+            self.emitted += 1;
+        }
+    }
+
+    /// The cube and ideal models: the scalar f64 kernel over each batch.
+    fn trace_scalar<M: Model>(
+        &mut self,
+        n: u64,
+        make: impl Fn(u64, u64) -> M + Sync,
+    ) -> (u64, u64) {
+        let (limits, seed, scene) = (self.limits(), self.cfg.seed, self.scene);
+        self.trace_hits(n, |from, to, hits| {
+            let (mut steps, mut capped) = (0, 0);
+            for i in from..to {
+                let mut m = make(seed, i);
+                let (off, step) = m.emit();
+                let l = scene.light;
+                let start = [l[0] + off[0], l[1] + off[1], l[2] + off[2]];
+                let f = fly(
+                    |p| scene.solid(p),
+                    &mut m,
+                    start,
+                    step,
+                    limits,
+                    |e| {
+                        if let Event::Hit(p) = e {
+                            hits.push(cell_of(p));
+                        }
+                        true
+                    },
+                );
+                steps += f.steps;
+                capped += (f.end == march::End::StepCap) as u64;
+            }
+            (steps, capped)
+        })
+    }
+
+    /// [`batches::trace_batches`] with `run(from, to, hits)` pushing the cell of every landing
+    /// and returning (steps, capped); the map prepares each batch on its thread.
+    fn trace_hits(
+        &mut self,
+        n: u64,
+        run: impl Fn(u64, u64, &mut Vec<march::Cell>) -> (u64, u64) + Sync,
+    ) -> (u64, u64) {
+        batches::trace_batches(
+            &self.pool,
+            self.map.as_mut(),
+            self.emitted,
+            n,
+            |from, to, grid| {
+                let mut hits = Vec::with_capacity(4 * (to - from) as usize);
+                let (steps, capped) = run(from, to, &mut hits);
+                (grid.prepare(hits), steps, capped)
+            },
+        )
+    }
+
+    /// One `u(t)` call the JavaScript's way: photon `i`, then pixel `i`, for i from 8319 down.
+    fn frame_js(&mut self, t: f64, x: &mut Context) {
+        let w = self.table.width;
+        let px = x.pixels_mut();
+        self.heights.resize(self.table.cells.len(), f64::NAN);
+        for i in (0..self.table.cells.len() as u32).rev() {
+            self.trace_replay_with(1, solid_js_fast);
+            let count = self.table.cells[i as usize].map_or(0, |c| self.map.get(c));
+            let v = tone::js_height(count, t);
+            self.heights[i as usize] = v;
+            tone::ink_column(px, w, i % w, i / w, v);
+        }
+    }
+
+    /// The dweet's own pixel pass without photons: sizes and styles the canvas as `u(t)` does,
+    /// then writes every pixel from the map with the tone curve (what a frame draws after
+    /// tracing, outside the JavaScript-exact path).
+    pub fn draw_pixels(&self, x: &mut Context) {
+        x.set_canvas_width(self.scene.width as f64);
+        x.set_style("filter:invert(1");
+        self.draw(x);
+    }
+
+    /// Threads in the pool.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    /// Writes every pixel from the map with the tone curve, rows in parallel: the alpha of
+    /// `tone.value(count)` through an [`AlphaTable`], black ink on the cleared canvas.
+    fn draw(&self, x: &mut Context) {
+        let w = self.table.width as usize;
+        let rows = self.table.rows as usize;
+        let alpha = AlphaTable::new(&self.cfg.tone, self.emitted, self.scene.scale);
+        let px = x.pixels_mut();
+        let n = (w * rows).min(px.len()) / w.max(1) * w;
+        let px = &mut px[..n];
+        let vm = self.map.as_visible();
+        let chunk = w * 8;
+        let ink = |p: &mut tiny_skia::PremultipliedColorU8, count: u32| {
+            let a = alpha.alpha(count);
+            *p = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a).unwrap_or(*p);
+        };
+        self.pool.install(|| match vm {
+            Some(vm) => {
+                let (slots, counts) = (vm.pixel_slots(), vm.slot_counts());
+                px.par_chunks_mut(chunk).enumerate().for_each(|(k, part)| {
+                    for (p, &s) in part.iter_mut().zip(&slots[k * chunk..]) {
+                        let c = if s == NO_SLOT { 0 } else { counts[s as usize] };
+                        ink(p, c);
+                    }
+                });
+            }
+            None => {
+                let map = self.map.as_ref();
+                px.par_chunks_mut(chunk).enumerate().for_each(|(k, part)| {
+                    for (p, cell) in part.iter_mut().zip(&self.table.cells[k * chunk..]) {
+                        ink(p, cell.map_or(0, |c| map.get(c)));
+                    }
+                });
+            }
+        });
+    }
+
+    /// Messages for the host to show once (why the map is a hash map, say), taken.
+    pub fn take_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.notes)
+    }
+
+    /// The live frame: photons until the budget, less the last pixel pass, is spent, then the
+    /// pixels.
+    fn frame_live(&mut self, budget: Duration, start: Instant, x: &mut Context) {
+        let stop = start + budget.saturating_sub(self.draw_time);
+        let mut first = true;
+        loop {
+            let now = Instant::now();
+            let left = stop.saturating_duration_since(now);
+            if left.is_zero() && !first {
+                break;
+            }
+            // Half the time left at the measured rate, so the last chunk ends near `stop`.
+            let n = if self.trace_rate > 0.0 {
+                ((self.trace_rate * left.as_secs_f64() * 0.5) as u64).clamp(BATCH / 4, 256 * BATCH)
+            } else {
+                BATCH
+            };
+            self.trace(n);
+            let secs = now.elapsed().as_secs_f64();
+            if secs > 0.0 {
+                let r = n as f64 / secs;
+                self.trace_rate = if self.trace_rate == 0.0 {
+                    r
+                } else {
+                    0.7 * self.trace_rate + 0.3 * r
+                };
+            }
+            first = false;
+            if left < Duration::from_micros(300) {
+                break;
+            }
+        }
+        let t0 = Instant::now();
+        self.draw(x);
+        let d = t0.elapsed();
+        // Follow a slower pass at once, a faster one slowly.
+        self.draw_time = if d > self.draw_time {
+            d
+        } else {
+            (self.draw_time * 7 + d) / 8
+        };
+    }
+}
+
+impl Dweet for PhotonDweet {
+    fn frame(&mut self, t: f64, x: &mut Context) {
+        // c.width&=i=8320 (1920 & 8320 = 128), or the scaled width; either clears the canvas.
+        if self.scene.scale == 1 {
+            let w = march::to_int32(x.canvas_width() as f64) & 8320;
+            x.set_canvas_width(w as f64);
+        } else {
+            x.set_canvas_width(self.scene.width as f64);
+        }
+        x.set_style("filter:invert(1"); // c.style='filter:invert(1'
+        if t == 0.0 {
+            self.replay.carry = models::replay::FIRST_STEP; // t||(a=b=z=.5)
+            self.chains.reset();
+        }
+        self.replay.t = t;
+        if x.canvas_width() != self.table.width {
+            return; // someone else resized the canvas: nothing to draw into
+        }
+        let start = Instant::now();
+        let before = self.emitted;
+        match self.budget {
+            None if self.cfg.is_js_exact() && self.scene.is_dweet() => self.frame_js(t, x),
+            None => {
+                self.trace(self.cfg.photons);
+                self.draw(x);
+            }
+            Some(budget) => self.frame_live(budget, start, x),
+        }
+        self.half.observe(self.map.as_ref(), self.emitted);
+        let secs = start.elapsed().as_secs_f64();
+        if secs > 0.0 {
+            let now = (self.emitted - before) as f64 / secs;
+            self.rate = if self.rate == 0.0 {
+                now
+            } else {
+                0.8 * self.rate + 0.2 * now
+            };
+        }
+    }
+
+    fn status(&self) -> Option<String> {
+        let err = match self.half.cached() {
+            Some(e) => format!(", err~{:.1}%", 100.0 * e),
+            None => String::new(),
+        };
+        let capped = match self.capped {
+            0 => String::new(),
+            n => format!(", {n} capped"),
+        };
+        let map = match self.map_note {
+            Some(_) => format!(", {}", self.map.kind()),
+            None => String::new(),
+        };
+        Some(format!(
+            "{} photons, {}/s, model {}{err}{capped}{map}",
+            si(self.emitted as f64),
+            si(self.rate),
+            self.cfg.model
+        ))
+    }
+
+    fn set_live_budget(&mut self, budget: Option<Duration>) {
+        self.budget = budget;
+    }
+
+    fn take_notes(&mut self) -> Vec<String> {
+        PhotonDweet::take_notes(self)
+    }
+
+    /// With `scale=auto`, a new width that calls for another scale starts the run again at
+    /// that scale (the scene, camera and map are the scale's).
+    fn set_view_width(&mut self, width: u32) {
+        if !self.cfg.auto_scale {
+            return;
+        }
+        let k = super::scale_for_width(width);
+        if k == self.scene.scale {
+            return;
+        }
+        let cfg = Config {
+            scale: k,
+            ..self.cfg.clone()
+        };
+        match PhotonDweet::new(cfg) {
+            Ok(mut d) => {
+                d.budget = self.budget;
+                d.notes.push(format!("the window shows {width} pixels wide: scale {k}"));
+                *self = d;
+            }
+            Err(e) => self.notes.push(format!("cannot follow the window to scale {k}: {e:#}")),
+        }
+    }
+}
