@@ -410,7 +410,10 @@ mod tests {
     #[test]
     fn straight_path_is_tiny_skia_bit_for_bit() {
         // A canvas as wide as the frame, as the photon dweet draws at scale 15.
-        for (k, (w, h)) in [(1920, 975), (1920, 1200), (640, 300)].into_iter().enumerate() {
+        for (k, (w, h)) in [(1920, 975), (1920, 1200), (640, 300)]
+            .into_iter()
+            .enumerate()
+        {
             for (j, css) in [
                 "filter:invert(1",
                 "",
@@ -432,7 +435,10 @@ mod tests {
                 let a = render_frame(&x, w, fh).unwrap();
                 let b = render_frame_skia(&x, w, fh).unwrap();
                 let bad = a.pixels().iter().zip(b.pixels()).position(|(p, q)| p != q);
-                assert!(bad.is_none(), "{w}x{h} {css:?}: first difference at {bad:?}");
+                assert!(
+                    bad.is_none(),
+                    "{w}x{h} {css:?}: first difference at {bad:?}"
+                );
             }
         }
     }

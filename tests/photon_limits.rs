@@ -4,7 +4,7 @@
 //! the `dweet` model's PRNG past the point where f64 breaks it. README "Limits and edge cases".
 
 use dweet::photon::march::{cell_of, fly, End, Event, Limits, Stepper, MAX_STEPS};
-use dweet::photon::models::{cube::CubeModel, replay::ReplayModel, ideal::IdealModel, Model};
+use dweet::photon::models::{cube::CubeModel, ideal::IdealModel, replay::ReplayModel, Model};
 use dweet::photon::scene::{solid_js_fast, Scene, Vec3};
 use dweet::photon::{map, Config, PhotonDweet, MAX_PHOTONS};
 use dweet::{Context, Dweet, Settings};
@@ -430,7 +430,13 @@ fn photon_and_rattle_limits() {
     // Rattles 1000: photons wander 1000 landings deep into the infinite walls; the map's bounds
     // grow with the depth, past the dense grid's limit, so it is a hash map (with the reason).
     let mut d = PhotonDweet::new(
-        cfg(&[("model", "ideal"), ("photons", "2000"), ("rattles", "1000"), ("map", "full")]).unwrap(),
+        cfg(&[
+            ("model", "ideal"),
+            ("photons", "2000"),
+            ("rattles", "1000"),
+            ("map", "full"),
+        ])
+        .unwrap(),
     )
     .unwrap();
     assert_eq!(d.map().kind(), "hash map");

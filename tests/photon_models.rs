@@ -17,20 +17,24 @@ fn the_docs_model_table_is_the_enum() {
         .nth(1)
         .and_then(|r| r.split("<!-- /models -->").next())
         .expect("docs/photon.md has a <!-- models --> table");
-    let rows: Vec<&str> = table
-        .lines()
-        .filter(|l| l.starts_with("| `"))
-        .collect();
-    let names: Vec<&str> = rows
-        .iter()
-        .map(|r| r.split('`').nth(1).unwrap())
-        .collect();
+    let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| `")).collect();
+    let names: Vec<&str> = rows.iter().map(|r| r.split('`').nth(1).unwrap()).collect();
     let want: Vec<&str> = ModelKind::ALL.iter().map(|m| m.name()).collect();
-    assert_eq!(names, want, "docs/photon.md lists other models than ModelKind::ALL");
+    assert_eq!(
+        names, want,
+        "docs/photon.md lists other models than ModelKind::ALL"
+    );
     for (row, m) in rows.iter().zip(ModelKind::ALL) {
-        assert!(row.contains(m.help()), "the row of {m} does not say {:?}", m.help());
+        assert!(
+            row.contains(m.help()),
+            "the row of {m} does not say {:?}",
+            m.help()
+        );
         for a in m.aliases() {
-            assert!(row.contains(&format!("`{a}`")), "the row of {m} does not give its alias {a}");
+            assert!(
+                row.contains(&format!("`{a}`")),
+                "the row of {m} does not give its alias {a}"
+            );
         }
     }
 }

@@ -89,7 +89,10 @@ fn bench_json_has_its_fields() {
 fn bench_rejects_bad_input() {
     for (args, needle) in [
         (vec!["bench", "default"], "photon"),
-        (vec!["bench", "photon", "--model", "nope"], "replay, chains, cube"),
+        (
+            vec!["bench", "photon", "--model", "nope"],
+            "replay, chains, cube",
+        ),
         (vec!["bench", "photon", "--seconds", "0"], "--seconds"),
         (vec!["bench", "photon", "--scale", "0"], "--scale"),
     ] {

@@ -27,7 +27,12 @@ fn run(cfg: Config, frames: u64, t0: f64) -> (PhotonDweet, Context) {
 
 #[test]
 fn visible_counts_are_the_full_maps() {
-    for (model, scale) in [("fast", "1"), ("chains", "1"), ("cube", "2"), ("chains", "3")] {
+    for (model, scale) in [
+        ("fast", "1"),
+        ("chains", "1"),
+        ("cube", "2"),
+        ("chains", "3"),
+    ] {
         let s = [("model", model), ("scale", scale), ("photons", "40000")];
         let mut full = cfg(&s);
         full.map = MapChoice::Full;
@@ -38,11 +43,16 @@ fn visible_counts_are_the_full_maps() {
         let cells = surface_cells(v.table());
         let (a, b) = (counts(&cells, f.map()), counts(&cells, v.map()));
         assert_eq!(a, b, "{model} at scale {scale}: visible counts differ");
+        let vm = v.map().as_visible().expect("a visible map");
+        assert_eq!(dweet::photon::error::visible_counts(vm), a);
         assert!(a.iter().filter(|&&c| c > 0).count() > cells.len() / 2);
         // Every landing is in the total, stored or not; the visible map stores fewer.
         assert_eq!(f.map().total(), v.map().total());
         let stored: u64 = v.map().cells().iter().map(|c| c.1 as u64).sum();
-        assert!(stored < v.map().total(), "{model}: landings off camera are not stored");
+        assert!(
+            stored < v.map().total(),
+            "{model}: landings off camera are not stored"
+        );
         assert_eq!(fx.pixmap().unwrap().data(), vx.pixmap().unwrap().data());
         // The cells it keeps are exactly the full map's cells that a pixel reads.
         let mut seen = cells.clone();
@@ -70,12 +80,27 @@ fn the_javascript_exact_replay_keeps_every_cell() {
 
 #[test]
 fn chains_give_the_same_pixels_for_any_thread_count() {
-    let one = run(cfg(&[("model", "chains"), ("photons", "30000"), ("threads", "1")]), 3, 0.0);
-    let two = run(cfg(&[("model", "chains"), ("photons", "30000"), ("threads", "2")]), 3, 0.0);
-    let three = run(cfg(&[("model", "chains"), ("photons", "30000"), ("threads", "3")]), 3, 0.0);
+    let one = run(
+        cfg(&[("model", "chains"), ("photons", "30000"), ("threads", "1")]),
+        3,
+        0.0,
+    );
+    let two = run(
+        cfg(&[("model", "chains"), ("photons", "30000"), ("threads", "2")]),
+        3,
+        0.0,
+    );
+    let three = run(
+        cfg(&[("model", "chains"), ("photons", "30000"), ("threads", "3")]),
+        3,
+        0.0,
+    );
     assert_eq!(one.0.map().cells(), two.0.map().cells());
     assert_eq!(one.0.map().cells(), three.0.map().cells());
-    assert_eq!(one.1.pixmap().unwrap().data(), two.1.pixmap().unwrap().data());
+    assert_eq!(
+        one.1.pixmap().unwrap().data(),
+        two.1.pixmap().unwrap().data()
+    );
     assert_eq!(one.0.emitted(), 90_000);
 }
 
@@ -102,8 +127,14 @@ fn chains_converge_to_the_replays_image() {
     let fast = rel_rmse(&fa, nf, &r1, n1);
     eprintln!("replay/replay {noise:.4}  chains/replay {chains:.4}  fast/replay {fast:.4}");
     assert!(noise > 0.01 && noise < 0.5, "{noise}");
-    assert!(chains < 1.15 * noise, "chains {chains} against replay noise {noise}");
-    assert!(fast > 1.5 * noise, "fast {fast} should show ideal's bias over {noise}");
+    assert!(
+        chains < 1.15 * noise,
+        "chains {chains} against replay noise {noise}"
+    );
+    assert!(
+        fast > 1.5 * noise,
+        "fast {fast} should show ideal's bias over {noise}"
+    );
     // Brightness too: the total landings per photon agree within a percent.
     let sum = |v: &[u32], n: u64| v.iter().map(|&c| c as f64).sum::<f64>() / n as f64;
     let (a, b) = (sum(&ch, nc), sum(&r1, n1));
@@ -118,11 +149,18 @@ fn scale_15_peak_rss_is_under_200_mib() {
         return rss_child();
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "scale_15_peak_rss_is_under_200_mib", "--nocapture", "--test-threads", "1"])
+        .args([
+            "--exact",
+            "scale_15_peak_rss_is_under_200_mib",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
         .env("DWEET_RSS_CHILD", "1")
         .output()
         .expect("running the child");
-    let text = String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{text}");
     let mib: f64 = text
         .lines()
@@ -136,7 +174,11 @@ fn scale_15_peak_rss_is_under_200_mib() {
 
 fn rss_child() {
     for model in ["fast", "chains"] {
-        let (d, _) = run(cfg(&[("model", model), ("scale", "15"), ("photons", "400000")]), 3, 0.0);
+        let (d, _) = run(
+            cfg(&[("model", model), ("scale", "15"), ("photons", "400000")]),
+            3,
+            0.0,
+        );
         assert_eq!(d.map().kind(), "visible cells");
     }
     let status = std::fs::read_to_string("/proc/self/status").unwrap();

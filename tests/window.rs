@@ -772,3 +772,73 @@ fn an_unreachable_x_server_is_the_same_one_line_error() {
     assert!(!stderr.contains(".rs:"), "no source locations: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// The fps figures in the title (`| 58 fps |`) over `secs` seconds, one reading every 250 ms.
+fn fps_readings(live: &Live, secs: u64) -> Vec<f64> {
+    let until = Instant::now() + Duration::from_secs(secs);
+    let mut v = Vec::new();
+    while Instant::now() < until {
+        let t = live.title();
+        if let Some(f) = t
+            .split(" | ")
+            .find_map(|p| p.strip_suffix(" fps"))
+            .and_then(|f| f.trim().parse::<f64>().ok())
+        {
+            v.push(f);
+        }
+        std::thread::sleep(Duration::from_millis(250));
+    }
+    v
+}
+
+/// The frame-rate floor of the photon window, in shown frames per second over the median of
+/// the title's readings: the site's pace is 60. A build whose live budget overruns the frame
+/// (tracing until the frame's end, then drawing and presenting) showed 28 fps at scale 4 and
+/// 50 at the default; with the budget kept to the frame this test measured 59-60 fps on the
+/// project's loaded 2-core machine. 45 leaves room for CI's load and fails the overrun.
+const PHOTON_FPS_FLOOR: f64 = 45.0;
+
+#[test]
+fn the_photon_window_keeps_the_sites_pace_and_converges() {
+    let _one_at_a_time = one_window_at_a_time();
+    let Some(x) = x_server() else { return };
+    let dir = TempDir::new("photon-pace");
+    for args in [
+        &["run", "photon", "--model", "fast", "--scale", "4"][..],
+        &["run", "photon"][..], // the default: chains at the window's scale
+    ] {
+        let live = Live::start_titled(&x, &dir.0, args, "^dweet photon");
+        std::thread::sleep(Duration::from_secs(2)); // the first meter periods and scale change
+        let mut fps = fps_readings(&live, 6);
+        assert!(
+            fps.len() >= 5,
+            "{args:?}: no fps in the title: {}",
+            live.title()
+        );
+        fps.sort_by(f64::total_cmp);
+        let median = fps[fps.len() / 2];
+        let title = live.title();
+        eprintln!("{args:?}: median {median} fps of {fps:?}; {title}");
+        assert!(
+            median >= PHOTON_FPS_FLOOR,
+            "{args:?}: the window showed {median} fps (floor {PHOTON_FPS_FLOOR}): {title}"
+        );
+        // The title shows the photon rate and the error estimate, and the run converges.
+        assert!(
+            title.contains("photons, ") && title.contains("/s"),
+            "{title}"
+        );
+        let err =
+            |t: &str| -> Option<f64> { t.split("err~").nth(1)?.split('%').next()?.parse().ok() };
+        let first = err(&title).unwrap_or_else(|| panic!("no error estimate in {title}"));
+        std::thread::sleep(Duration::from_secs(3));
+        let later = err(&live.title()).unwrap();
+        assert!(
+            later < first,
+            "{args:?}: the error estimate went from {first}% to {later}%"
+        );
+        live.keys(&["Escape"]);
+        let (status, err) = live.exit(30);
+        assert!(status.success(), "{args:?}: {status}: {err}");
+    }
+}

@@ -146,6 +146,10 @@ pub struct RunArgs {
     /// Start paused (Right arrow steps, Space resumes).
     #[arg(long)]
     pub paused: bool,
+    /// On exit, print the real frame rate the window kept and the mean time in u: a bench of
+    /// the live window (e.g. `dweet run photon --frames 600 --report`).
+    #[arg(long)]
+    pub report: bool,
     /// Settings for the dweet.
     #[command(flatten)]
     pub dweet: DweetFlags,
@@ -161,6 +165,7 @@ impl RunArgs {
             name: name.into(),
             frames: None,
             paused: false,
+            report: false,
             dweet: DweetFlags::default(),
             js: JsFlags::default(),
         }

@@ -154,7 +154,10 @@ mod tests {
         let e = parse(&["default"]).unwrap().config().unwrap_err();
         assert!(e.to_string().contains("photon"), "{e}");
         assert!(parse(&["photon", "--model", "x"]).is_err());
-        let c = parse(&["photon", "--model", "dweet"]).unwrap().config().unwrap();
+        let c = parse(&["photon", "--model", "dweet"])
+            .unwrap()
+            .config()
+            .unwrap();
         assert_eq!(c.model, ModelKind::Replay, "the old name is an alias");
         assert!(parse(&[]).is_err());
     }

@@ -140,7 +140,16 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
         crate::window::run_dweet(dweet, &opts)?;
         return Ok(ExitCode::SUCCESS);
     }
-    crate::window::run(opts)?;
+    let rate = crate::window::run(opts)?;
+    if a.report {
+        println!(
+            "shown {} frames in {:.2} s: {:.1} fps, u {:.2} ms a frame",
+            rate.frames,
+            rate.seconds,
+            rate.fps(),
+            rate.u_ms()
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -21,7 +21,7 @@
 use super::march::{fly, End, Event, Limits, Stepper};
 use super::models::PhotonRng;
 use super::models::{
-    cube::CubeModel, replay::ReplayModel, fast::FastModel, ideal::IdealModel, Model, ModelKind,
+    cube::CubeModel, fast::FastModel, ideal::IdealModel, replay::ReplayModel, Model, ModelKind,
 };
 use super::scene::Vec3;
 use serde::Serialize;

@@ -55,7 +55,9 @@ pub const LIVE_DEFAULTS: [(&str, &str); 2] = [("model", "chains"), ("scale", "au
 /// The least scale whose canvas (128 pixels per unit of scale) is at least `width` pixels
 /// wide, from 1 to 15.
 pub fn scale_for_width(width: u32) -> u32 {
-    width.div_ceil(scene::DWEET_WIDTH).clamp(1, scene::MAX_SCALE)
+    width
+        .div_ceil(scene::DWEET_WIDTH)
+        .clamp(1, scene::MAX_SCALE)
 }
 
 /// Which map keeps the photon counts.

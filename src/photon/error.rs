@@ -35,6 +35,17 @@ pub fn counts(cells: &[Cell], map: &dyn CellMap) -> Vec<u32> {
     cells.iter().map(|&c| map.get(c)).collect()
 }
 
+/// [`counts`] of the surface cells of the table `map` was built from, read through its
+/// pixels' slots: the same values, without a look-up per pixel.
+pub fn visible_counts(map: &crate::photon::visible::VisibleMap) -> Vec<u32> {
+    let c = map.slot_counts();
+    map.pixel_slots()
+        .iter()
+        .filter(|&&s| s != crate::photon::visible::NO_SLOT)
+        .map(|&s| c[s as usize])
+        .collect()
+}
+
 /// The relative RMSE of the estimate `counts / photons` against `ref_counts / ref_photons`:
 /// `√(Σ (e − r)²) / √(Σ r²)`. NaN when there is nothing to judge (no pixels, no photons on
 /// either side, or a reference that is black everywhere).
@@ -154,6 +165,8 @@ pub const REFRESH_GROWTH: f64 = 1.02;
 #[derive(Debug, Clone, Default)]
 pub struct HalfSplit {
     cells: Vec<Cell>,
+    /// True when the map is a visible map of the same table ([`HalfSplit::for_visible`]).
+    visible: bool,
     snaps: Vec<(u64, Vec<u32>)>,
     cached: Option<f64>,
     cached_at: u64,
@@ -168,6 +181,23 @@ impl HalfSplit {
         HalfSplit {
             cells: surface_cells(table),
             ..Self::default()
+        }
+    }
+
+    /// An estimator for the pixels of `table`, whose map is a
+    /// [`crate::photon::visible::VisibleMap`] built from that same table: it reads the counts
+    /// through the map's pixel slots ([`visible_counts`]).
+    pub fn for_visible(table: &CameraTable) -> Self {
+        HalfSplit {
+            visible: true,
+            ..Self::new(table)
+        }
+    }
+
+    fn now(&self, map: &dyn CellMap) -> Vec<u32> {
+        match (self.visible, map.as_visible()) {
+            (true, Some(v)) => visible_counts(v),
+            _ => counts(&self.cells, map),
         }
     }
 
@@ -192,7 +222,8 @@ impl HalfSplit {
             if self.snaps.len() == Self::KEEP {
                 self.snaps.remove(0);
             }
-            self.snaps.push((emitted, counts(&self.cells, map)));
+            let now = self.now(map);
+            self.snaps.push((emitted, now));
         }
     }
 
@@ -204,7 +235,7 @@ impl HalfSplit {
             .iter()
             .filter(|s| s.0 < emitted)
             .max_by_key(|s| s.0 as u128 * (emitted - s.0) as u128)?;
-        split_estimate(first, *m, &counts(&self.cells, map), emitted)
+        split_estimate(first, *m, &self.now(map), emitted)
     }
 
     /// The estimate as of the last refresh.

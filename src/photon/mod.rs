@@ -54,5 +54,7 @@ use anyhow::Result;
 /// Builds the dweet for the registry. Why its map is what it is, when that is worth saying,
 /// comes back from [`Dweet::take_notes`] for the host to show.
 pub fn build(settings: &Settings) -> Result<Box<dyn Dweet>> {
-    Ok(Box::new(PhotonDweet::new(Config::from_settings(settings)?)?))
+    Ok(Box::new(PhotonDweet::new(Config::from_settings(
+        settings,
+    )?)?))
 }

@@ -21,8 +21,7 @@ use super::config::Config;
 use super::map::{self, CellMap};
 use super::march::{self, cell_of, fly, Event, Limits};
 use super::models::{
-    self, chains::Chains, cube::CubeModel, ideal::IdealModel, replay::ReplayModel, Model,
-    ModelKind,
+    self, chains::Chains, cube::CubeModel, ideal::IdealModel, replay::ReplayModel, Model, ModelKind,
 };
 use super::scene::{solid_js, solid_js_fast, Scene, Vec3};
 use super::tone::{self, AlphaTable};
@@ -95,7 +94,11 @@ impl PhotonDweet {
         } else {
             (Box::new(VisibleMap::new(&table)), None)
         };
-        let half = error::HalfSplit::new(&table);
+        let half = if map.as_visible().is_some() {
+            error::HalfSplit::for_visible(&table)
+        } else {
+            error::HalfSplit::new(&table)
+        };
         Ok(PhotonDweet {
             cfg,
             scene,
@@ -535,10 +538,13 @@ impl Dweet for PhotonDweet {
         match PhotonDweet::new(cfg) {
             Ok(mut d) => {
                 d.budget = self.budget;
-                d.notes.push(format!("the window shows {width} pixels wide: scale {k}"));
+                d.notes
+                    .push(format!("the window shows {width} pixels wide: scale {k}"));
                 *self = d;
             }
-            Err(e) => self.notes.push(format!("cannot follow the window to scale {k}: {e:#}")),
+            Err(e) => self
+                .notes
+                .push(format!("cannot follow the window to scale {k}: {e:#}")),
         }
     }
 }

@@ -138,7 +138,8 @@ pub struct AlphaTable {
 impl AlphaTable {
     /// The table for `tone` after `photons` photons at `scale`.
     pub fn new(tone: &Tone, photons: u64, scale: u32) -> AlphaTable {
-        let alpha = |c: u64| alpha_of(tone.value(c.min(u32::MAX as u64) as u32, photons, scale)) as usize;
+        let alpha =
+            |c: u64| alpha_of(tone.value(c.min(u32::MAX as u64) as u32, photons, scale)) as usize;
         let mut starts = [u64::MAX; 257];
         starts[0] = 0;
         for (a, start) in starts.iter_mut().enumerate().take(256).skip(1) {

@@ -112,10 +112,10 @@ impl App {
     }
 
     /// What the run ended with: an error if the window could not be made or drawn.
-    pub fn finish(self) -> Result<()> {
+    pub fn finish(self) -> Result<super::session::RunRate> {
         match self.failure {
             Some(e) => Err(e),
-            None => Ok(()),
+            None => Ok(self.session.rate()),
         }
     }
 

@@ -37,15 +37,16 @@ pub struct WindowOptions {
     pub paused: bool,
 }
 
-/// Runs a registered dweet in a window until it is closed (Esc, Q, the close button, or `frames`).
-pub fn run(opts: WindowOptions) -> Result<()> {
+/// Runs a registered dweet in a window until it is closed (Esc, Q, the close button, or
+/// `frames`); what the run measured, its real frame rate among it.
+pub fn run(opts: WindowOptions) -> Result<session::RunRate> {
     let dweet = crate::registry::build(&opts.name, &opts.settings)?;
     run_dweet(dweet, &opts)
 }
 
 /// Runs any dweet (a closure, say) in a window; `opts.name` is only its title and screenshot
 /// name, and `opts.settings` is not used.
-pub fn run_dweet(dweet: Box<dyn crate::Dweet>, opts: &WindowOptions) -> Result<()> {
+pub fn run_dweet(dweet: Box<dyn crate::Dweet>, opts: &WindowOptions) -> Result<session::RunRate> {
     let event_loop = open_event_loop(&opts.name)?;
     let out_dir = std::env::current_dir().context("finding the directory for screenshots")?;
     let session = session::Session::new(

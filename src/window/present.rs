@@ -84,7 +84,15 @@ impl Presenter {
         match (x.pixmap(), lut) {
             (Some(src), Some(lut)) if src.width() == fw => {
                 buf.fill(WHITE);
-                draw_unscaled(x, src, &lut, buf, w as usize, (ox as usize, oy as usize), fh);
+                draw_unscaled(
+                    x,
+                    src,
+                    &lut,
+                    buf,
+                    w as usize,
+                    (ox as usize, oy as usize),
+                    fh,
+                );
             }
             _ => {
                 let fits = |p: &Pixmap| (p.width(), p.height()) == (fw, fh);

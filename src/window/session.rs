@@ -69,6 +69,37 @@ pub struct Session {
     calls_ended: Option<Instant>,
     /// How long presenting took, recently (the slowest, decaying).
     present: Duration,
+    /// The whole run's rate: see [`Session::rate`].
+    rate: RunRate,
+}
+
+/// What a live run measured over its whole length, for `dweet run --report`: shown frames
+/// while running, the time they span, and the time spent in `u`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunRate {
+    /// Frames shown while running (not paused).
+    pub frames: u64,
+    /// Seconds from the first such frame to the last.
+    pub seconds: f64,
+    /// Seconds spent in `u` over those frames.
+    pub u_seconds: f64,
+    first: Option<Instant>,
+}
+
+impl RunRate {
+    /// Shown frames per second (the first frame starts the clock).
+    pub fn fps(&self) -> f64 {
+        if self.seconds > 0.0 {
+            (self.frames.saturating_sub(1)) as f64 / self.seconds
+        } else {
+            0.0
+        }
+    }
+
+    /// Mean milliseconds in `u` per shown frame.
+    pub fn u_ms(&self) -> f64 {
+        self.u_seconds * 1e3 / self.frames.max(1) as f64
+    }
 }
 
 /// What [`Session::frame`] did.
@@ -109,6 +140,7 @@ impl Session {
             error_lines: 0,
             calls_ended: None,
             present: Duration::ZERO,
+            rate: RunRate::default(),
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -175,6 +207,11 @@ impl Session {
         }
         self.calls_ended = Some(Instant::now());
         done
+    }
+
+    /// The whole run's frame rate and time in `u` so far.
+    pub fn rate(&self) -> RunRate {
+        self.rate
     }
 
     /// Tells the dweet the width its canvas is shown at (the letterboxed frame's).
@@ -319,6 +356,11 @@ impl Session {
         let in_u = std::mem::take(&mut self.in_u);
         if !self.paused {
             self.meter.shown(now, in_u);
+            let r = &mut self.rate;
+            let first = *r.first.get_or_insert(now);
+            r.frames += 1;
+            r.seconds = now.saturating_duration_since(first).as_secs_f64();
+            r.u_seconds += in_u.as_secs_f64();
         }
     }
 
@@ -570,7 +612,10 @@ mod tests {
         assert_eq!(s.present_reserve(), Duration::from_millis(8) + FRAME_SLACK);
         s.frame(s.next_due().unwrap(), true);
         let b = seen.get().unwrap();
-        assert!(b <= FRAME_PERIOD - Duration::from_millis(8) - FRAME_SLACK, "{b:?}");
+        assert!(
+            b <= FRAME_PERIOD - Duration::from_millis(8) - FRAME_SLACK,
+            "{b:?}"
+        );
     }
 
     #[test]

@@ -190,7 +190,11 @@ mod tests {
             assert_eq!(total, to - from);
             for c in 0..CHAINS {
                 let want = (from..to).filter(|i| i % CHAINS as u64 == c as u64).count();
-                assert_eq!(photons_of(c, from, to), want as u64, "{from}..{to} chain {c}");
+                assert_eq!(
+                    photons_of(c, from, to),
+                    want as u64,
+                    "{from}..{to} chain {c}"
+                );
             }
         }
     }
@@ -207,16 +211,30 @@ mod tests {
         {
             let t = 0.25 * k as f64;
             let mut hits = Vec::new();
-            let (_, capped, _) = fly(&scene, &mut ChainStep { t }, scene.light, step, limits, &mut hits);
+            let (_, capped, _) = fly(
+                &scene,
+                &mut ChainStep { t },
+                scene.light,
+                step,
+                limits,
+                &mut hits,
+            );
             assert!(!capped);
             let mut rm = ReplayModel { t, carry: step };
             let mut first = None;
-            march_fly(crate::photon::scene::solid_js_fast, &mut rm, scene.light, step, limits, |e| {
-                if let Event::Hit(p) = e {
-                    first.get_or_insert(cell_of(p));
-                }
-                true
-            });
+            march_fly(
+                crate::photon::scene::solid_js_fast,
+                &mut rm,
+                scene.light,
+                step,
+                limits,
+                |e| {
+                    if let Event::Hit(p) = e {
+                        first.get_or_insert(cell_of(p));
+                    }
+                    true
+                },
+            );
             assert_eq!(Some(hits[0]), first, "step {step:?}");
         }
     }

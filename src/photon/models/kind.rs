@@ -86,9 +86,8 @@ impl ModelKind {
 
     /// Parses a model name or alias, with an error that lists the names.
     pub fn parse(s: &str) -> anyhow::Result<ModelKind> {
-        Self::from_name(s).ok_or_else(|| {
-            anyhow::anyhow!("unknown model {s:?}: the models are {}", Self::names())
-        })
+        Self::from_name(s)
+            .ok_or_else(|| anyhow::anyhow!("unknown model {s:?}: the models are {}", Self::names()))
     }
 
     /// True for the models whose randomness comes from `t` and the landings (no seed).
@@ -118,7 +117,10 @@ mod tests {
         }
         assert_eq!(ModelKind::parse("dweet").unwrap(), ModelKind::Replay);
         let e = ModelKind::parse("quick").unwrap_err().to_string();
-        assert!(e.contains("replay, chains, cube, ideal, fast, lanes"), "{e}");
+        assert!(
+            e.contains("replay, chains, cube, ideal, fast, lanes"),
+            "{e}"
+        );
         // No name or alias is used twice.
         let mut all: Vec<&str> = ModelKind::ALL
             .iter()
