@@ -39,7 +39,7 @@ pub fn render_frame_into(x: &Context, out: &mut Pixmap) {
     let style = x.style();
     if let Some(src) = x.pixmap().filter(|s| s.width() == w && h > 0) {
         let bg = style.background.unwrap_or(crate::color::Color::WHITE);
-        if bg.a == 255 {
+        if (bg.r, bg.g, bg.b, bg.a) == (255, 255, 255, 255) {
             if let Some(lut) = channel_table(style) {
                 straight_over(src, [bg.r, bg.g, bg.b], &lut, out);
                 return;
@@ -73,11 +73,12 @@ pub fn render_frame_into(x: &Context, out: &mut Pixmap) {
 }
 
 /// The straight path of [`render_frame_into`]: a canvas as wide as the frame (a 1920-wide
-/// canvas in a 1920x1080 frame) needs no scaling, so each shown pixel is the canvas pixel over
-/// the opaque background `bg`, through the filters' per-channel table `lut`, in one pass; the
-/// rows below the canvas are the page's white. The same arithmetic as tiny-skia's pipeline
-/// (its low-precision source-over, `s + (d·(255 − a) + 255) >> 8`), so the same pixels as
-/// [`render_frame_skia`] (tested).
+/// canvas in a 1920x1080 frame) on the default white background needs no scaling, so each
+/// shown pixel is the canvas pixel over the background `bg`, through the filters'
+/// per-channel table `lut`, in one pass; the rows below the canvas are the page's white. On
+/// white, tiny-skia's low-precision source-over, `s + (d·(255 − a) + 255) >> 8`, is exact, so
+/// these are [`render_frame_skia`]'s pixels (tested); other backgrounds take the general path,
+/// whose rounding differs.
 fn straight_over(src: &Pixmap, bg: [u8; 3], lut: &[u8; 256], out: &mut Pixmap) {
     let w = out.width() as usize;
     let rows = (src.height() as usize).min(out.height() as usize);

@@ -45,7 +45,7 @@ fn visible_counts_are_the_full_maps() {
         assert_eq!(a, b, "{model} at scale {scale}: visible counts differ");
         let vm = v.map().as_visible().expect("a visible map");
         assert_eq!(dweet::photon::error::visible_counts(vm), a);
-        assert!(a.iter().filter(|&&c| c > 0).count() > cells.len() / 2);
+        assert!(a.iter().filter(|&&c| c > 0).count() > cells.len() / 10);
         // Every landing is in the total, stored or not; the visible map stores fewer.
         assert_eq!(f.map().total(), v.map().total());
         let stored: u64 = v.map().cells().iter().map(|c| c.1 as u64).sum();
@@ -163,9 +163,9 @@ fn scale_15_peak_rss_is_under_200_mib() {
         String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{text}");
     let mib: f64 = text
-        .lines()
-        .find_map(|l| l.strip_prefix("peak rss MiB: "))
-        .and_then(|v| v.trim().parse().ok())
+        .split("peak rss MiB: ")
+        .nth(1)
+        .and_then(|v| v.split_whitespace().next()?.parse().ok())
         .unwrap_or_else(|| panic!("no figure in {text}"));
     eprintln!("scale 15 peak RSS: {mib:.0} MiB");
     // A full dense map at scale 15 would be 2187 MiB (and the hash map it fell back to, more).

@@ -2,7 +2,6 @@
 //! Prints a short table, or `--json` with every figure and sample.
 
 use crate::photon::bench::{self, BenchConfig, BenchResult};
-use crate::photon::models::ModelKind;
 use anyhow::{bail, Result};
 use clap::Args as ClapArgs;
 use std::io::Write;
@@ -116,6 +115,7 @@ pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
 

@@ -3,7 +3,6 @@
 //! reflected distribution against Lambert's cosine law.
 
 use crate::photon::brdf::{self, BrdfConfig, BrdfResult};
-use crate::photon::models::ModelKind;
 use anyhow::{Context as _, Result};
 use clap::Args as ClapArgs;
 use std::io::Write;
@@ -210,6 +209,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
 

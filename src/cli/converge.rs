@@ -3,7 +3,6 @@
 //! `--csv` and a log-log `--plot` of the error against seconds.
 
 use crate::photon::converge::{self, ConvergeConfig, Report, Row};
-use crate::photon::models::ModelKind;
 use crate::photon::reference::{self, RefKey, Reference};
 use crate::plot::{Plot, Scale, Series};
 use anyhow::{bail, Context as _, Result};
@@ -341,6 +340,7 @@ pub fn plot(rep: &Report, path: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
 

@@ -610,7 +610,8 @@ mod tests {
         s.calls_ended = Some(t);
         s.shown(t + Duration::from_millis(8));
         assert_eq!(s.present_reserve(), Duration::from_millis(8) + FRAME_SLACK);
-        s.frame(s.next_due().unwrap(), true);
+        s.reset_pacing();
+        s.frame(Instant::now(), true);
         let b = seen.get().unwrap();
         assert!(
             b <= FRAME_PERIOD - Duration::from_millis(8) - FRAME_SLACK,
