@@ -26,7 +26,7 @@
 //!
 //! The port is [`crate::photon`]: the `replay` model is this code operation by operation (f64,
 //! ToInt32 for `~`, `|` and `>>`, V8's own `Math.sin` for `S` ([`crate::jsmath::sin`]), the
-//! same scene and order), checked against this very file run in Node (`tests/photon_js.rs`);
+//! same scene and order), checked against this very file run in Node (`tests/photon/js.rs`);
 //! `chains` is its physics on every core, and `cube`, `ideal` and `fast` are cleaner models
 //! beside it ([`crate::photon::models::ModelKind`] lists them all).
 

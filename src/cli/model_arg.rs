@@ -2,7 +2,7 @@
 //! know clap) and reads its names, aliases and one-line helps, so `--help`, the error for an
 //! unknown model and the list of models come from that one enum.
 
-use crate::photon::models::ModelKind;
+use dweet::photon::models::ModelKind;
 use clap::builder::PossibleValue;
 
 /// A photon model as a command-line value.

@@ -47,7 +47,7 @@ pub use config::{
 pub use format::si;
 pub use photon_dweet::PhotonDweet;
 
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use crate::settings::Settings;
 use anyhow::Result;
 

@@ -28,7 +28,7 @@ use super::tone::{self, AlphaTable};
 use super::visible::{VisibleMap, NO_SLOT};
 use super::{error, si};
 use crate::canvas::Context;
-use crate::dweet::Dweet;
+use crate::program::Dweet;
 use anyhow::{Context as _, Result};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
