@@ -16,10 +16,10 @@ pub struct BenchArgs {
     /// Seconds of tracing, over all repeats.
     #[arg(long, value_name = "S", default_value_t = 3.0)]
     pub seconds: f64,
-    /// Photon model: dweet, cube, ideal or fast.
-    #[arg(long, value_name = "MODEL", default_value = "fast")]
-    pub model: String,
-    /// Worker threads (default: all cores; at most 256; the dweet model is sequential).
+    /// Photon model.
+    #[arg(long, value_name = "MODEL", value_enum, default_value = "fast")]
+    pub model: crate::cli::model_arg::ModelArg,
+    /// Worker threads (default: all cores; at most 256; the replay model is sequential).
     #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::args::threads)]
     pub threads: usize,
     /// Scene scale in cells per unit (15: a 1920-wide canvas).
@@ -48,12 +48,13 @@ impl BenchArgs {
         // The scale checked as the dweet checks it, with its whole message.
         dweet::photon::Config::from_settings(&dweet::Settings::new().with("scale", self.scale))?;
         Ok(BenchConfig {
-            model: ModelKind::parse(&self.model).context("--model")?,
+            model: self.model.0,
             seconds: self.seconds,
             threads: self.threads,
             scale: self.scale,
             repeats: self.repeats,
             frames: self.frames,
+            scalar: crate::cli::args::fast_scalar_from_env(),
         })
     }
 }
@@ -143,6 +144,7 @@ pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use dweet::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
 
@@ -180,10 +182,12 @@ mod tests {
         );
         let e = parse(&["default"]).unwrap().config().unwrap_err();
         assert!(e.to_string().contains("photon"), "{e}");
-        assert!(parse(&["photon", "--model", "x"])
+        assert!(parse(&["photon", "--model", "x"]).is_err());
+        let c = parse(&["photon", "--model", "dweet"])
             .unwrap()
             .config()
-            .is_err());
+            .unwrap();
+        assert_eq!(c.model, ModelKind::Replay, "the old name is an alias");
         assert!(parse(&[]).is_err());
     }
 }

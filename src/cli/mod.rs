@@ -10,6 +10,7 @@ pub mod brdf;
 pub mod converge;
 pub mod corpus;
 pub mod js;
+pub mod model_arg;
 pub mod plot;
 pub mod port;
 pub mod progress;
@@ -38,10 +39,22 @@ pub fn main() -> ExitCode {
             if is_broken_pipe(&err) {
                 return ExitCode::SUCCESS;
             }
-            crate::cli::say::err_line(&format!("dweet: {err:#}"));
+            crate::cli::say::err_line(&format!("dweet: {}", with_flags(&err)));
             ExitCode::from(2)
         }
     }
+}
+
+/// The error chain as `{err:#}` prints it, with the library's setting errors spelled as the
+/// flags that set them (`scale must be ...` → `--scale must be ...`).
+pub fn with_flags(err: &anyhow::Error) -> String {
+    err.chain()
+        .map(|e| match e.downcast_ref::<dweet::photon::SettingError>() {
+            Some(s) => s.with_flag(),
+            None => e.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(": ")
 }
 
 fn is_broken_pipe(err: &anyhow::Error) -> bool {
@@ -113,6 +126,9 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
             runner.set_budget(Some(dweet::budget::Budget::new(m)));
         }
     }
+    for note in runner.take_notes() {
+        crate::cli::say::err_line(&format!("dweet: {name}: {note}"));
+    }
     let mut shower = show::Shower::new(format!("capturing {name}"));
     let opts = dweet::CaptureOptions::new(&name, &frames, &a.out).raw(a.raw);
     let r = dweet::capture_with(&mut runner, &opts, |e| shower.show(e));
@@ -130,9 +146,19 @@ fn is_file_name(s: &str) -> bool {
 
 #[cfg(feature = "window")]
 fn run_window(a: RunArgs) -> Result<ExitCode> {
+    let mut settings = a.dweet.settings();
+    if a.name == "photon" {
+        // The live window's photon dweet: the dweet's own look on every core, at the window's
+        // size, unless the flags say otherwise (`--model replay --scale 1` is the JavaScript).
+        for (k, v) in dweet::photon::LIVE_DEFAULTS {
+            if settings.get_str(k).is_none() {
+                settings.set(k, v);
+            }
+        }
+    }
     let mut opts = dweet::window::WindowOptions {
         name: a.name.clone(),
-        settings: a.dweet.settings(),
+        settings,
         frames: a.frames,
         paused: a.paused,
         screenshot_dir: std::env::current_dir()

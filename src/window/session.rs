@@ -35,8 +35,15 @@ pub const MAX_STEPS_PER_FRAME: usize = 64;
 /// The most key actions kept waiting; presses past this are dropped (and said so on stderr).
 pub const MAX_QUEUED: usize = 4096;
 
-/// Time kept back from each frame's budget for scaling and presenting the canvas.
-pub const PRESENT_RESERVE: Duration = Duration::from_millis(3);
+/// Time kept back from each frame's budget for scaling and presenting the canvas, at least:
+/// the session measures how long presenting takes ([`Session::shown`]) and keeps back that
+/// (its slowest recent value) plus [`FRAME_SLACK`].
+pub const PRESENT_RESERVE: Duration = Duration::from_millis(1);
+
+/// Time kept back from each frame's budget besides presenting, for waking up late and for
+/// the last piece of a dweet's work running over: so that `u` and presenting end inside the
+/// 1/60 s frame and the site's pace of 60 calls a second holds.
+pub const FRAME_SLACK: Duration = Duration::from_micros(2500);
 
 /// One dweet running live: its runner, pause state, speed and pending keys.
 #[derive(Debug)]
@@ -61,6 +68,41 @@ pub struct Session {
     notice: Option<String>,
     recorder: Option<crate::record::LiveRecorder>,
     record_width: u32,
+    /// When the last frame's calls ended (presenting starts then).
+    calls_ended: Option<Instant>,
+    /// How long presenting took, recently (the slowest, decaying).
+    present: Duration,
+    /// The whole run's rate: see [`Session::rate`].
+    rate: RunRate,
+}
+
+/// What a live run measured over its whole length, for `dweet run --report`: shown frames
+/// while running, the time they span, and the time spent in `u`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunRate {
+    /// Frames shown while running (not paused).
+    pub frames: u64,
+    /// Seconds from the first such frame to the last.
+    pub seconds: f64,
+    /// Seconds spent in `u` over those frames.
+    pub u_seconds: f64,
+    first: Option<Instant>,
+}
+
+impl RunRate {
+    /// Shown frames per second (the first frame starts the clock).
+    pub fn fps(&self) -> f64 {
+        if self.seconds > 0.0 {
+            (self.frames.saturating_sub(1)) as f64 / self.seconds
+        } else {
+            0.0
+        }
+    }
+
+    /// Mean milliseconds in `u` per shown frame.
+    pub fn u_ms(&self) -> f64 {
+        self.u_seconds * 1e3 / self.frames.max(1) as f64
+    }
 }
 
 /// What [`Session::frame`] did.
@@ -103,6 +145,9 @@ impl Session {
             notice: None,
             recorder: None,
             record_width: 640,
+            calls_ended: None,
+            present: Duration::ZERO,
+            rate: RunRate::default(),
         };
         if paused {
             s.call(now + FRAME_PERIOD);
@@ -170,7 +215,24 @@ impl Session {
                 }
             }
         }
+        self.calls_ended = Some(Instant::now());
         done
+    }
+
+    /// The whole run's frame rate and time in `u` so far.
+    pub fn rate(&self) -> RunRate {
+        self.rate
+    }
+
+    /// Tells the dweet the width its canvas is shown at (the letterboxed frame's).
+    pub fn set_view_width(&mut self, width: u32) {
+        self.runner.set_view_width(width);
+    }
+
+    /// The time kept back from the frame for presenting it: the measured present time (see
+    /// [`shown`](Self::shown)), at least [`PRESENT_RESERVE`], plus [`FRAME_SLACK`].
+    pub fn present_reserve(&self) -> Duration {
+        self.present.max(PRESENT_RESERVE) + FRAME_SLACK
     }
 
     fn apply(&mut self, action: Action, deadline: Instant, now: Instant) -> u32 {
@@ -241,9 +303,12 @@ impl Session {
     fn call_with_share(&mut self, deadline: Instant, calls_left: u32) -> FrameReport {
         let left = deadline
             .saturating_duration_since(Instant::now())
-            .saturating_sub(PRESENT_RESERVE);
+            .saturating_sub(self.present_reserve());
         self.runner.set_live_budget(Some(left / calls_left.max(1)));
         let r = self.runner.step();
+        for note in self.runner.take_notes() {
+            self.events.push(Event::Note(format!("{}: {note}", self.name)));
+        }
         self.in_u += r.elapsed;
         self.report(&r);
         if let Some(rec) = &mut self.recorder {
@@ -314,10 +379,25 @@ impl Session {
     }
 
     /// Records that a frame was shown at `now` (for the fps and time-in-`u` meters).
+    /// The time from the end of the frame's calls to `now` is the present time the next
+    /// frames' budgets keep back: a slower present is followed at once, a faster one slowly.
     pub fn shown(&mut self, now: Instant) {
+        if let Some(end) = self.calls_ended.take() {
+            let p = now.saturating_duration_since(end);
+            self.present = if p > self.present {
+                p
+            } else {
+                (self.present * 15 + p) / 16
+            };
+        }
         let in_u = std::mem::take(&mut self.in_u);
         if !self.paused {
             self.meter.shown(now, in_u);
+            let r = &mut self.rate;
+            let first = *r.first.get_or_insert(now);
+            r.frames += 1;
+            r.seconds = now.saturating_duration_since(first).as_secs_f64();
+            r.u_seconds += in_u.as_secs_f64();
         }
     }
 
@@ -642,7 +722,19 @@ mod tests {
         s.frame(Instant::now(), true);
         let b = seen.get().expect("a budget was passed");
         assert!(
-            b <= FRAME_PERIOD - PRESENT_RESERVE && b > Duration::from_millis(1),
+            b <= FRAME_PERIOD - PRESENT_RESERVE - FRAME_SLACK && b > Duration::from_millis(1),
+            "{b:?}"
+        );
+        // A slow present (8 ms here) is kept back from the next frames' budgets.
+        let t = Instant::now();
+        s.calls_ended = Some(t);
+        s.shown(t + Duration::from_millis(8));
+        assert_eq!(s.present_reserve(), Duration::from_millis(8) + FRAME_SLACK);
+        s.reset_pacing();
+        s.frame(Instant::now(), true);
+        let b = seen.get().unwrap();
+        assert!(
+            b <= FRAME_PERIOD - Duration::from_millis(8) - FRAME_SLACK,
             "{b:?}"
         );
     }

@@ -97,8 +97,13 @@ fn scale_grows_scene_and_image() {
         .iter()
         .any(|p| p.alpha() > 0));
     assert!(d.map_note.is_none());
-    let big = PhotonDweet::new(cfg(&[("scale", "8"), ("model", "cube")])).unwrap();
+    // The full map, asked for, falls back to a hash map at scale 8 (and says why); the
+    // default map keeps only the cells the camera sees, with nothing to say.
+    let big = PhotonDweet::new(cfg(&[("scale", "8"), ("model", "cube"), ("map", "full")])).unwrap();
     assert!(big.map_note.as_deref().unwrap().contains("hash map"));
+    let mut big = PhotonDweet::new(cfg(&[("scale", "8"), ("model", "cube")])).unwrap();
+    assert!(big.map_note.is_none() && big.take_notes().is_empty());
+    assert_eq!(big.map().kind(), "visible cells");
 }
 
 #[test]
@@ -140,7 +145,7 @@ fn light_reaching_the_floors_edges() {
     let mut ratios = Vec::new();
     for (model, frames) in [("dweet", 45), ("cube", 1), ("ideal", 1)] {
         let photons = if model == "dweet" { "8320" } else { "374400" };
-        let (d, _) = run(cfg(&[("model", model), ("photons", photons)]), frames);
+        let (d, _) = run(cfg(&[("model", model), ("photons", photons), ("map", "full")]), frames);
         let r = floor_strip(&d, 0, 2) / floor_strip(&d, 4, 8);
         eprintln!("{model}: edge/inner floor ratio {r:.3}");
         ratios.push(r);
