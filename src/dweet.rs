@@ -1,13 +1,14 @@
 //! What a dweet is to the runtime: the [`Dweet`] trait, closures as dweets, and `S`, `C`, `T`.
 //!
-//! `S` is V8's `Math.sin` exactly; `C` and `T` use Rust's `cos` and `tan`, which can differ
-//! from V8 in the last bit (no dweet carried here feeds them back into its state).
+//! `S`, `C` and `T` are `Math.sin`, `Math.cos` and `Math.tan` of this thread's math profile
+//! ([`MathProfile::current`], default Chromium), bit for bit as that engine computes them.
 //!
 //! A dweet is the body of `u(t)`. Ported to Rust it is a closure `|t, x| { ... }`, or a type with
 //! a `frame` method, that draws into the [`Context`]. It keeps its own state between calls, as a
 //! dweet keeps state on `u` and in globals: a closure captures it, a type holds it in fields.
 
 use crate::canvas::Context;
+use crate::jsmath::MathProfile;
 use std::time::Duration;
 
 /// A dweet: called once per frame with the site's `t` and the canvas/context `x`.
@@ -64,26 +65,26 @@ impl<F: FnMut(f64, &mut Context)> Dweet for F {
     }
 }
 
-/// `S`: `Math.sin`, bit for bit as V8 computes it ([`crate::jsmath::sin`]); Rust's own `sin`
-/// differs in the last bit on a few percent of arguments, which feedback dweets amplify.
+/// `S`: `Math.sin` of this thread's profile ([`MathProfile::current`]), bit for bit; a
+/// feedback dweet amplifies one last-bit difference into another picture.
 #[allow(non_snake_case)]
 #[inline]
 pub fn S(v: f64) -> f64 {
-    crate::jsmath::sin(v)
+    MathProfile::current().sin(v)
 }
 
-/// `C`: `Math.cos`, bit for bit as V8 computes it ([`crate::jsmath::cos`]).
+/// `C`: `Math.cos` of this thread's profile ([`MathProfile::current`]).
 #[allow(non_snake_case)]
 #[inline]
 pub fn C(v: f64) -> f64 {
-    crate::jsmath::cos(v)
+    MathProfile::current().cos(v)
 }
 
-/// `T`: `Math.tan`, bit for bit as V8 computes it ([`crate::jsmath::tan`]).
+/// `T`: `Math.tan` of this thread's profile ([`MathProfile::current`]).
 #[allow(non_snake_case)]
 #[inline]
 pub fn T(v: f64) -> f64 {
-    crate::jsmath::tan(v)
+    MathProfile::current().tan(v)
 }
 
 #[cfg(test)]

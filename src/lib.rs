@@ -47,5 +47,6 @@ pub mod dweets;
 pub use canvas::Context;
 pub use color::{Color, RColor, R};
 pub use dweet::{Dweet, PointerEvent, PointerKind, C, S, T};
+pub use jsmath::MathProfile;
 pub use runner::Runner;
 pub use settings::Settings;

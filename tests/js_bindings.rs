@@ -334,14 +334,30 @@ fn lone_surrogates_draw_as_the_replacement_character() {
 }
 
 #[test]
-fn math_sin_is_v8s() {
+fn math_sin_is_v8s_under_node20() {
     // 0.9% of the photon dweet's sin arguments differ in the last bit between libm and V8;
-    // the engine's Math.sin and S are V8's (src/jsmath/).
+    // under the node20 profile the engine's Math.sin and S are V8's (src/jsmath/).
+    let _profile = Node20Scope::enter();
     let (d, x) = js("x.fillRect(0,0,S===Math.sin?S(1e6)*1e3:0,1)");
     assert_eq!(d.last_error(), None);
     let mut want = Context::new();
     want.fill_rect(0.0, 0.0, dweet::jsmath::sin(1e6) * 1e3, 1.0);
     assert_eq!(x.pixmap().unwrap().data(), want.pixmap().unwrap().data());
+}
+
+/// The node20 math profile on this thread until dropped (the engine reads it when it starts).
+struct Node20Scope(dweet::MathProfile);
+
+impl Node20Scope {
+    fn enter() -> Self {
+        Node20Scope(dweet::MathProfile::Node20.set_current())
+    }
+}
+
+impl Drop for Node20Scope {
+    fn drop(&mut self) {
+        self.0.set_current();
+    }
 }
 
 /// The numbers `code` throws as one space-separated string (JS prints doubles exactly).
@@ -367,7 +383,8 @@ fn js_numbers(expr: &str, n: usize) -> Vec<f64> {
 }
 
 #[test]
-fn math_cos_tan_pow_and_c_t_are_v8s() {
+fn math_cos_tan_pow_and_c_t_are_v8s_under_node20() {
+    let _profile = Node20Scope::enter();
     type F = fn(f64) -> f64;
     let arg = |i: usize| i as f64 * 1.37 + 1e4;
     let unary: [(&str, F, F); 5] = [

@@ -77,8 +77,10 @@ fn dweet_model_matches_the_javascript() {
         "libm now agrees with V8: update jsmath's note"
     );
 
-    // 2. The same frames in Rust.
+    // 2. The same frames in Rust, with Node 20's Math (the model takes the thread's profile).
+    let previous = dweet::MathProfile::Node20.set_current();
     let mut d = PhotonDweet::new(Config::default()).unwrap();
+    previous.set_current();
     let mut x = Context::new();
     for n in 0..frames() {
         x.set_frame(n + 1);

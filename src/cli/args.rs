@@ -14,6 +14,32 @@ pub struct Args {
     /// What to do; default: `run photon`.
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Whose Math to reproduce: S, C, T, Math.* and the ports' trigonometry, bit for bit.
+    ///
+    /// chromium (the default, what most visitors use), firefox or node20. Applies to run,
+    /// capture, corpus, verify and the photon tools. See docs/browsers.md.
+    #[arg(long, global = true, value_name = "ENGINE", default_value = "chromium")]
+    pub browser: Browser,
+}
+
+/// `--browser`: a [`MathProfile`](crate::MathProfile) as clap parses it (an unknown name is
+/// a usage error that lists the valid ones, exit code 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Browser(pub crate::MathProfile);
+
+impl clap::ValueEnum for Browser {
+    fn value_variants<'a>() -> &'a [Self] {
+        const ALL: [Browser; 3] = [
+            Browser(crate::MathProfile::ALL[0]),
+            Browser(crate::MathProfile::ALL[1]),
+            Browser(crate::MathProfile::ALL[2]),
+        ];
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()).help(self.0.description()))
+    }
 }
 
 /// The subcommands.

@@ -43,6 +43,9 @@ fn is_broken_pipe(err: &anyhow::Error) -> bool {
 
 /// Runs parsed arguments.
 pub fn run(args: Args) -> Result<ExitCode> {
+    // The math profile of this thread: the ports' S, C, T and every JavaScript engine started
+    // from here (photon models take it when they are made).
+    args.browser.0.set_current();
     match args.command {
         None => run_window(RunArgs::default_for(registry::DEFAULT_DWEET)),
         Some(Command::Run(a)) => run_window(a),

@@ -150,17 +150,20 @@ pub fn run_one(e: &Entry, frames: u64, opts: JsOptions) -> Outcome {
     out
 }
 
-/// Runs every entry (in parallel) and returns the outcomes in the entries' order.
+/// Runs every entry (in parallel) and returns the outcomes in the entries' order. Each
+/// dweet gets the caller's math profile ([`MathProfile::current`](crate::MathProfile::current)),
+/// whichever worker thread runs it.
 pub fn run_all(
     entries: &[Entry],
     frames: u64,
     opts: JsOptions,
     on_done: impl Fn() + Sync,
 ) -> Vec<Outcome> {
+    let math = crate::MathProfile::current();
     entries
         .par_iter()
         .map(|e| {
-            let o = run_one(e, frames, opts);
+            let o = math.scoped(|| run_one(e, frames, opts));
             on_done();
             o
         })

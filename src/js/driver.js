@@ -10,12 +10,24 @@
 
   G.c = B.c;
   G.x = B.x;
-  // V8's bits (src/jsmath/): ordinary writable Math properties, as the builtins are, so
-  // dweets may reassign them. `**` still uses the C library's pow (QuickJS's OP_pow).
-  Math.sin = function sin(v) { return N.sin(+v); };
-  Math.cos = function cos(v) { return N.cos(+v); };
-  Math.tan = function tan(v) { return N.tan(+v); };
+  // The math profile's bits (src/jsmath/profile.rs, bound in native.rs): ordinary writable
+  // Math properties, as the builtins are, so dweets may reassign them. sqrt stays QuickJS's
+  // (IEEE's, the same everywhere). `**` is QuickJS's own: the C library's pow with
+  // ECMAScript's special cases, which is the chromium profile's pow on glibc.
+  ["sin", "cos", "tan", "exp", "log", "atan", "asin", "acos", "sinh", "cosh", "tanh", "asinh",
+    "acosh", "atanh", "cbrt", "log2", "log10", "expm1", "log1p"].forEach(function (k) {
+    var f = N[k];
+    var m = function (v) { return f(+v); };
+    def(m, "name", { value: k, configurable: true });
+    Math[k] = m;
+  });
   Math.pow = function pow(a, b) { return N.pow(+a, +b); };
+  Math.atan2 = function atan2(y, x) { return N.atan2(+y, +x); };
+  Math.hypot = function hypot(a, b) {
+    var n = arguments.length, v = new Array(n);
+    for (var i = 0; i < n; i++) v[i] = +arguments[i];
+    return N.hypot(v);
+  };
   G.S = Math.sin;
   G.C = Math.cos;
   G.T = Math.tan;

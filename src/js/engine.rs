@@ -84,8 +84,13 @@ fn text_of<'js>(ctx: &Ctx<'js>, v: Value<'js>) -> String {
 }
 
 impl Engine {
-    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed`.
-    pub fn new(host: &HostRef, seed: u32) -> anyhow::Result<Engine> {
+    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed` and `math`'s
+    /// functions as `Math.*`.
+    pub fn new(
+        host: &HostRef,
+        seed: u32,
+        math: crate::jsmath::MathProfile,
+    ) -> anyhow::Result<Engine> {
         let runtime = Runtime::new().map_err(|e| anyhow::anyhow!("starting QuickJS: {e}"))?;
         runtime.set_memory_limit(MEMORY_LIMIT);
         runtime.set_max_stack_size(STACK_LIMIT);
@@ -117,7 +122,7 @@ impl Engine {
                     ctx.eval_with_options(src, sloppy())
                         .map_err(|e| fail(&ctx, e))
                 };
-                let native = super::native::table(&ctx, host)?;
+                let native = super::native::table(&ctx, host, math)?;
                 let helpers: Object = run(SUPPORT_JS)?
                     .call((native.clone(),))
                     .map_err(|e| fail(&ctx, e))?;

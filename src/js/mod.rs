@@ -77,11 +77,21 @@ pub struct JsDweet {
 }
 
 impl JsDweet {
-    /// An engine for `code`. Errs only if the engine cannot start; a syntax error in `code` is
-    /// reported on every frame, as the site does.
+    /// An engine for `code` with this thread's math profile
+    /// ([`MathProfile::current`](crate::MathProfile::current)) as its `Math`. Errs only if the
+    /// engine cannot start; a syntax error in `code` is reported on every frame, as the site does.
     pub fn new(code: &str, opts: JsOptions) -> anyhow::Result<JsDweet> {
+        Self::with_math(code, opts, crate::MathProfile::current())
+    }
+
+    /// An engine for `code` whose `Math.*`, `S`, `C` and `T` are `math`'s.
+    pub fn with_math(
+        code: &str,
+        opts: JsOptions,
+        math: crate::MathProfile,
+    ) -> anyhow::Result<JsDweet> {
         let host = host::Host::new_ref();
-        let engine = Engine::new(&host, opts.seed)?;
+        let engine = Engine::new(&host, opts.seed, math)?;
         Ok(JsDweet {
             code: code.to_string(),
             opts,

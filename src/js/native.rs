@@ -9,8 +9,12 @@ use crate::color::Color;
 use rquickjs::function::Rest;
 use rquickjs::{Ctx, Function, Object, Result, TypedArray, U8Clamped};
 
-/// Builds the native table for `host`.
-pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
+/// Builds the native table for `host`, with `math`'s functions for `Math`.
+pub fn table<'js>(
+    ctx: &Ctx<'js>,
+    host: &HostRef,
+    math: crate::jsmath::MathProfile,
+) -> Result<Object<'js>> {
     let n = Object::new(ctx.clone())?;
     macro_rules! f {
         ($name:literal, |$x:ident $(, $a:ident : $t:ty)*| $body:expr) => {{
@@ -196,12 +200,25 @@ pub fn table<'js>(ctx: &Ctx<'js>, host: &HostRef) -> Result<Object<'js>> {
             m.font_bounding_box_descent,
         ]
     });
-    // V8's Math.sin, cos, tan and pow (src/jsmath/), so `S`, `C`, `T` and `Math.*` give
-    // Chrome's bits, not the C library's. Arguments arrive as numbers (driver.js applies `+`).
-    n.set("sin", Function::new(ctx.clone(), crate::jsmath::sin)?)?;
-    n.set("cos", Function::new(ctx.clone(), crate::jsmath::cos)?)?;
-    n.set("tan", Function::new(ctx.clone(), crate::jsmath::tan)?)?;
-    n.set("pow", Function::new(ctx.clone(), crate::jsmath::pow)?)?;
+    // The profile's Math (src/jsmath/profile.rs), so `S`, `C`, `T` and `Math.*` give that
+    // browser's bits, not the C library's. Arguments arrive as numbers (driver.js applies `+`).
+    for name in crate::jsmath::UNARY {
+        if let Some(f) = math.unary(name) {
+            n.set(name, Function::new(ctx.clone(), move |v: f64| f(v))?)?;
+        }
+    }
+    n.set(
+        "pow",
+        Function::new(ctx.clone(), move |a: f64, b: f64| math.pow(a, b))?,
+    )?;
+    n.set(
+        "atan2",
+        Function::new(ctx.clone(), move |a: f64, b: f64| math.atan2(a, b))?,
+    )?;
+    n.set(
+        "hypot",
+        Function::new(ctx.clone(), move |v: Vec<f64>| math.hypot(&v))?,
+    )?;
     f!("width", |x| x.canvas_width() as f64);
     f!("height", |x| x.canvas_height() as f64);
     f!("setWidth", |x, v: f64| x.set_canvas_width(v));

@@ -1,3 +1,7 @@
+//! Every `Math` function a dweet calls, as a chosen engine computes it: [`MathProfile`]
+//! (Chromium, Firefox or Node 20; see profile.rs for what each reproduces and where that was
+//! checked). Below, the pure-Rust ports they are built from.
+//!
 //! `Math.sin`, `Math.cos`, `Math.tan` and `Math.pow` (also `**`) as Node's V8 computes them,
 //! bit for bit: V8's own port of fdlibm (`src/base/ieee754.cc` as Node 20 ships it, V8 11.3:
 //! `sin`, `cos`, `tan`, `__kernel_sin`, `__kernel_cos`, `__kernel_tan`,
@@ -26,11 +30,14 @@
 // values and must stay fdlibm's own.
 #![allow(clippy::excessive_precision, clippy::approx_constant)]
 
+pub mod fdlibm;
 mod large;
 mod pow;
+mod profile;
 mod trig;
 
 pub use pow::pow;
+pub use profile::{MathProfile, UnknownProfile, UNARY};
 pub use trig::{cos, sin, tan};
 
 /// High word of a double.

@@ -7,23 +7,31 @@
 //! is a point in the cube, its length anywhere from 0 to √3, and the randomness is derived from
 //! the very geometry it traverses.
 //!
-//! `sin` is [`crate::jsmath::sin`], V8's own fdlibm port, so the values agree with
-//! Node's `Math.sin` bit for bit (checked in `tests/photon_js.rs`); the `libm` crate's sin,
-//! of the same lineage, differs in the last bit on about 1% of these arguments, which the
-//! feedback would amplify into different photons from then on. There is no per-photon
+//! `sin` is the math profile's ([`MathProfile`], taken from the thread that makes the model:
+//! Chromium's by default, Node 20's V8 port [`crate::jsmath::sin`] under `node20`), so the
+//! values agree with that engine's `Math.sin` bit for bit (checked in `tests/photon_js.rs`
+//! and `tests/browser_math.rs`); one engine's sin differs from another's in the last bit on
+//! about 1-3% of these arguments, which the feedback amplifies into different photons. There is no per-photon
 //! seed: the step a photon ends with is the next photon's first step, so this model is traced
 //! in order, one photon after another.
 
 use super::{Model, Stepper};
+use crate::jsmath::MathProfile;
 use crate::photon::scene::Vec3;
 
 /// The dweet's first step, `a=b=z=.5`, set when `t` is 0.
 pub const FIRST_STEP: Vec3 = [0.5, 0.5, 0.5];
 
-/// The feedback PRNG: `S(X*1e3+t)*1e4%1`.
+/// The feedback PRNG: `S(X*1e3+t)*1e4%1` with Node 20's `S` (V8's fdlibm sin).
 #[inline]
 pub fn prng(x: f64, t: f64) -> f64 {
-    frac(crate::jsmath::sin(x * 1e3 + t) * 1e4)
+    prng_with(MathProfile::Node20, x, t)
+}
+
+/// The feedback PRNG with `math`'s `S`.
+#[inline]
+pub fn prng_with(math: MathProfile, x: f64, t: f64) -> f64 {
+    frac(math.sin(x * 1e3 + t) * 1e4)
 }
 
 /// `v % 1`, as JavaScript (and fmod) computes it: the fraction with the sign of `v`, -0 for a
@@ -50,14 +58,23 @@ pub struct DweetModel {
     pub t: f64,
     /// The step the next photon starts with (`a`, `b`, `z`).
     pub carry: Vec3,
+    /// Whose `S` the PRNG uses.
+    pub math: MathProfile,
 }
 
 impl DweetModel {
-    /// The state after `t||(a=b=z=.5)` at t = 0.
+    /// The state after `t||(a=b=z=.5)` at t = 0, with this thread's math profile
+    /// ([`MathProfile::current`]).
     pub fn new() -> Self {
+        Self::with_math(MathProfile::current())
+    }
+
+    /// The state after `t||(a=b=z=.5)` at t = 0, with `math`'s `S`.
+    pub fn with_math(math: MathProfile) -> Self {
         DweetModel {
             t: 0.0,
             carry: FIRST_STEP,
+            math,
         }
     }
 }
@@ -72,7 +89,7 @@ impl Stepper for DweetModel {
     #[inline]
     fn redirect(&mut self, pos: Vec3, step: Vec3) -> Vec3 {
         // a=b, b=z, z=S(X*1e3+t)*1e4%1
-        let next = [step[1], step[2], prng(pos[0], self.t)];
+        let next = [step[1], step[2], prng_with(self.math, pos[0], self.t)];
         self.carry = next;
         next
     }
@@ -123,6 +140,7 @@ mod tests {
         let mut m = DweetModel {
             t: 1.5,
             carry: FIRST_STEP,
+            math: MathProfile::Node20,
         };
         let s = m.redirect([3.25, 0.0, 0.0], [0.1, 0.2, 0.3]);
         assert_eq!(&s[..2], &[0.2, 0.3]);

@@ -1,0 +1,56 @@
+//! The real browsers of the tests (tests/harness/browser/): whether headless Chromium (and
+//! Firefox) can be driven here, and the skip-or-fail rule. Included by path
+//! (`#[path = "support/browser.rs"] mod browser;`).
+
+use std::path::Path;
+use std::process::Command;
+
+/// Why `browser` ("chromium" or "firefox") cannot be driven here, or None: no node, no
+/// playwright-core in tests/harness/browser/node_modules (Chromium only), or the browser is not
+/// on PATH.
+pub fn unavailable(root: &Path, browser: &str) -> Option<String> {
+    if let Err(e) = Command::new("node").arg("--version").output() {
+        return Some(format!("node is not installed ({e})"));
+    }
+    let modules = root.join("tests/harness/browser/node_modules");
+    for pkg in ["playwright-core", "pngjs"] {
+        if !modules.join(pkg).is_dir() {
+            return Some(format!(
+                "{pkg} is not installed in {} (cd tests/harness/browser && npm install --no-package-lock)",
+                modules.display()
+            ));
+        }
+    }
+    let names: &[&str] = match browser {
+        "chromium" => &["chromium", "chromium-browser"],
+        _ => &["firefox-esr", "firefox"],
+    };
+    let found = names.iter().any(|n| {
+        Command::new("sh")
+            .args(["-c", &format!("command -v {n}")])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    });
+    if !found {
+        let pkg = if browser == "chromium" { "chromium" } else { "firefox-esr" };
+        return Some(format!(
+            "no {} on PATH (apt-get install -y {pkg})",
+            names.join(" or ")
+        ));
+    }
+    None
+}
+
+/// True when `browser` can be driven for `what`. Otherwise prints why and returns false (the
+/// test is skipped), or panics when `DWEET_REQUIRE_BROWSER` names it (`chromium`,
+/// `chromium,firefox`; `.ci/run` sets it after installing them), so CI cannot skip it.
+pub fn ready(root: &Path, browser: &str, what: &str) -> bool {
+    let Some(why) = unavailable(root, browser) else {
+        return true;
+    };
+    let required = std::env::var("DWEET_REQUIRE_BROWSER")
+        .is_ok_and(|v| v.split(',').any(|b| b.trim() == browser));
+    assert!(!required, "DWEET_REQUIRE_BROWSER names {browser} but {why}");
+    eprintln!("skipping {what} in {browser}: {why}");
+    false
+}
