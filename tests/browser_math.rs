@@ -238,7 +238,7 @@ fn the_javascript_engines_math_follows_the_profile() {
         );
         let got: serde_json::Value =
             serde_json::from_str(&js.eval_string(&src).expect("the probe runs")).expect("json");
-        for (f, want) in spec.as_object().expect("spec") {
+        for f in spec.as_object().expect("spec").keys() {
             let want = d["functions"][f]["engines"][engine]
                 .as_array()
                 .expect("results");
