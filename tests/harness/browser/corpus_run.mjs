@@ -192,7 +192,7 @@ export async function runDweet(browser, srv, d, { frames, pngFrames, seed, frame
 async function main() {
   const a = parseArgs(process.argv.slice(2));
   // tests/corpus's own finder and sample (no npm package needed for those).
-  const { corpusPath, loadCorpus, select } = await import('../../corpus/corpus.mjs');
+  const { corpusPath, loadCorpus, select } = await import('../corpus/corpus.mjs');
   const path = corpusPath(a.corpus);
   const corpus = loadCorpus(path);
   // The whole corpus runs in van der Corput order (index i at the bit-reversed fraction of i),

@@ -6,7 +6,7 @@
 //        node tests/harness/browser/photon_frames.mjs target/photon-chromium.json target/photon-ours
 import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { compareBitmaps, premultiply, readPng } from '../../skia/metrics.mjs';
+import { compareBitmaps, premultiply, readPng } from '../skia/metrics.mjs';
 
 const [jsonPath, dir] = process.argv.slice(2);
 if (!jsonPath || !dir) {
