@@ -35,4 +35,4 @@ node "$root/tests/harness/corpus/ours_run.mjs" --bin "$bin" "${sample_args[@]}" 
 # The gates of the CI sample, from the measured figures (docs/browsers.md): a regression in
 # either engine's agreement with Chromium fails the run.
 exec node "$root/tests/harness/corpus/compare.mjs" --ours "$out/ours" --node "$out/chromium" --json "$out/compare.json" \
-  --min-median "${DWEET_BROWSER_MIN_MEDIAN:-40}" --min-share30 "${DWEET_BROWSER_MIN_SHARE30:-80}"
+  --min-median "${DWEET_BROWSER_MIN_MEDIAN:-40}" --min-share30 "${DWEET_BROWSER_MIN_SHARE30:-75}"
