@@ -2,7 +2,7 @@
 //! functions where the `libm` crate (musl) took another algorithm: `exp`, `log`, `log1p`,
 //! `log10`, `cbrt`, `sinh`, `cosh`, `tanh`, `asinh`, `acosh`, `atanh`. Where musl kept fdlibm's
 //! code (`acos`, `asin`, `atan`, `atan2`, `expm1`, `log2`) the profiles call `libm` directly;
-//! `tests/browser_math.rs` checks both against the engines.
+//! `tests/browser/math.rs` checks both against the engines.
 //!
 //! fdlibm: Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved. Developed at
 //! SunSoft, a Sun Microsystems, Inc. business. Permission to use, copy, modify, and distribute

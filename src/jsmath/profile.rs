@@ -6,7 +6,7 @@
 //!
 //! What each profile computes, measured on this project's Linux machine (x86-64, glibc 2.36,
 //! Debian's Chromium 148.0.7778.167, Firefox ESR 140.0, Node v20.20.2) by
-//! `node tests/harness/browser/math.mjs` and checked by `tests/browser_math.rs` against the real
+//! `node tests/harness/browser/math.mjs` and checked by `tests/browser/math.rs` against the real
 //! engines:
 //! - [`MathProfile::Node20`]: V8 11.3's fdlibm port for everything ([`super::sin`] ...
 //!   [`super::pow`], [`super::fdlibm`], and the `libm` crate where musl kept fdlibm's code), and

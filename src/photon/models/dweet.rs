@@ -10,7 +10,7 @@
 //! `sin` is the math profile's ([`MathProfile`], taken from the thread that makes the model:
 //! Chromium's by default, Node 20's V8 port [`crate::jsmath::sin`] under `node20`), so the
 //! values agree with that engine's `Math.sin` bit for bit (checked in `tests/photon/js.rs`
-//! and `tests/browser_math.rs`); one engine's sin differs from another's in the last bit on
+//! and `tests/browser/math.rs`); one engine's sin differs from another's in the last bit on
 //! about 1-3% of these arguments, which the feedback amplifies into different photons. There
 //! is no per-photon
 //! seed: the step a photon ends with is the next photon's first step, so this model is traced

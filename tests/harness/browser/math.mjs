@@ -1,5 +1,5 @@
 // Which Math functions give the same bits in Node, headless Chromium and headless Firefox on this
-// machine: the table in docs/browsers.md, and the data tests/browser_math.rs checks dweet's Math
+// machine: the table in docs/browsers.md, and the data tests/browser/math.rs checks dweet's Math
 // profiles against, bit for bit.
 //
 //   node tests/harness/browser/math.mjs [--n 40000] [--engines node,chromium,firefox] [--json FILE]
