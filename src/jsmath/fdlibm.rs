@@ -389,7 +389,11 @@ pub fn tanh(x: f64) -> f64 {
     let jx = hi(x);
     let ix = jx & 0x7FFF_FFFF;
     if ix >= 0x7FF0_0000 {
-        return if jx >= 0 { 1.0 / x + 1.0 } else { 1.0 / x - 1.0 };
+        return if jx >= 0 {
+            1.0 / x + 1.0
+        } else {
+            1.0 / x - 1.0
+        };
     }
     let z;
     if ix < 0x4036_0000 {

@@ -135,7 +135,10 @@ fn rust_differences(
             }
         }
         if n > 0 {
-            bad.push(format!("{p} {f}: {n} of {} differ, e.g. {first:?}", inputs.len()));
+            bad.push(format!(
+                "{p} {f}: {n} of {} differ, e.g. {first:?}",
+                inputs.len()
+            ));
         }
     }
     bad
@@ -152,7 +155,9 @@ fn every_profile_matches_its_engine_bit_for_bit() {
         }
         checked += 1;
         // Host-dependent functions are checked by the FMA-off child below.
-        bad.extend(rust_differences(d, p, |f| !host_dependent(p, f) || fma_off()));
+        bad.extend(rust_differences(d, p, |f| {
+            !host_dependent(p, f) || fma_off()
+        }));
     }
     assert!(checked >= 1, "Node itself always runs");
     assert!(bad.is_empty(), "{}", bad.join("\n"));
@@ -174,7 +179,9 @@ fn chromium_sin_and_cos_match_with_glibcs_generic_build() {
         return;
     }
     if !cfg!(all(target_os = "linux", target_env = "gnu")) {
-        eprintln!("skipping: the chromium profile's sin and cos are the host libm's here, not glibc's");
+        eprintln!(
+            "skipping: the chromium profile's sin and cos are the host libm's here, not glibc's"
+        );
         return;
     }
     if !browser::ready(&root(), "chromium", "Chromium's sin and cos") {

@@ -55,7 +55,12 @@ fn compare(name: &str, pixels: bool) {
         return;
     }
     let fma_off = std::env::var("GLIBC_TUNABLES").is_ok_and(|v| v.contains("-FMA"));
-    if cfg!(all(target_os = "linux", target_env = "gnu", target_arch = "x86_64")) && !fma_off {
+    if cfg!(all(
+        target_os = "linux",
+        target_env = "gnu",
+        target_arch = "x86_64"
+    )) && !fma_off
+    {
         let o = Command::new(std::env::current_exe().expect("test binary"))
             .args(["--exact", name, "--nocapture", "--include-ignored"])
             .env("GLIBC_TUNABLES", "glibc.cpu.hwcaps=-FMA")
@@ -90,7 +95,11 @@ fn compare(name: &str, pixels: bool) {
         d.frame(dweet::clock::t_of(f), &mut x);
         let c = &js["canvas"][f.to_string()];
         let (w, h) = (c["width"].as_u64().unwrap(), c["height"].as_u64().unwrap());
-        assert_eq!((x.canvas_width() as u64, x.canvas_height() as u64), (w, h), "frame {f} size");
+        assert_eq!(
+            (x.canvas_width() as u64, x.canvas_height() as u64),
+            (w, h),
+            "frame {f} size"
+        );
         let theirs = hex_bytes(c["rgba"].as_str().unwrap());
         // Chromium's straight RGBA, premultiplied back (exact for its rounding unpremultiply).
         let theirs: Vec<u8> = theirs
@@ -113,7 +122,10 @@ fn compare(name: &str, pixels: bool) {
             .map(|(a, b)| a.abs_diff(*b))
             .max()
             .unwrap_or(0);
-        eprintln!("frame {f}: {differ} of {} pixels differ, by at most {max}", w * h);
+        eprintln!(
+            "frame {f}: {differ} of {} pixels differ, by at most {max}",
+            w * h
+        );
         if pixels {
             assert_eq!(differ, 0, "frame {f}: {differ} of {} pixels differ", w * h);
         }
@@ -130,7 +142,11 @@ fn compare(name: &str, pixels: bool) {
         .collect();
     let ours = d.map().cells();
     let first = cells.iter().zip(&ours).position(|(a, b)| a != b);
-    assert_eq!(first.map(|i| (cells[i], ours[i])), None, "first differing cell");
+    assert_eq!(
+        first.map(|i| (cells[i], ours[i])),
+        None,
+        "first differing cell"
+    );
     assert_eq!(cells.len(), ours.len());
     let state: Vec<u64> = js["state"].as_array().unwrap().iter().map(bits).collect();
     let step = d.dweet_step();

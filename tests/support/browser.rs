@@ -32,7 +32,11 @@ pub fn unavailable(root: &Path, browser: &str) -> Option<String> {
             .is_ok_and(|o| o.status.success())
     });
     if !found {
-        let pkg = if browser == "chromium" { "chromium" } else { "firefox-esr" };
+        let pkg = if browser == "chromium" {
+            "chromium"
+        } else {
+            "firefox-esr"
+        };
         return Some(format!(
             "no {} on PATH (apt-get install -y {pkg})",
             names.join(" or ")
