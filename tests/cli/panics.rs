@@ -33,14 +33,7 @@ fn first_frame_panic_then_the_dweet_runs_on() {
 /// the binary would share its memory and its stderr), with `env` set; its output.
 fn child(name: &str, env: (&str, &str)) -> std::process::Output {
     Command::new(std::env::current_exe().unwrap())
-        .args([
-            "--exact",
-            name,
-            "--ignored",
-            "--nocapture",
-            "--test-threads",
-            "1",
-        ])
+        .args(["--exact", name, "--ignored", "--nocapture", "--test-threads", "1"])
         .env(env.0, env.1)
         .output()
         .unwrap()
@@ -48,10 +41,7 @@ fn child(name: &str, env: (&str, &str)) -> std::process::Output {
 
 #[test]
 fn a_hundred_thousand_panicking_frames_leak_nothing() {
-    let o = child(
-        "panics::child_hundred_thousand_panics",
-        ("DWEET_CHILD", "1"),
-    );
+    let o = child("panics::child_hundred_thousand_panics", ("DWEET_CHILD", "1"));
     let err = String::from_utf8_lossy(&o.stderr);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{out}\n{err}");
@@ -119,10 +109,7 @@ fn child_capture_of_a_panicking_dweet() {
 #[test]
 fn capture_counts_repeats() {
     for (mode, lines) in [("every", 4), ("varying", 4), ("first", 1)] {
-        let o = child(
-            "panics::child_capture_of_a_panicking_dweet",
-            ("DWEET_PANIC_MODE", mode),
-        );
+        let o = child("panics::child_capture_of_a_panicking_dweet", ("DWEET_PANIC_MODE", mode));
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{err}");
         let reports: Vec<&str> = err.lines().filter(|l| l.contains("boom")).collect();
