@@ -201,6 +201,15 @@ fn chromium_sin_and_cos_match_with_glibcs_generic_build() {
     assert!(text.contains("1 passed"), "the child ran no test: {text}");
 }
 
+/// The probe makes ~100 000 calls through the bindings in one evaluation: more than the site's
+/// 4.1 s frame limit allows on a loaded machine, so it gets a minute.
+fn probe_options() -> JsOptions {
+    JsOptions {
+        frame_limit: std::time::Duration::from_secs(60),
+        ..JsOptions::default()
+    }
+}
+
 /// Our JavaScript engine's `Math` (the bindings) under each profile against that engine, on the
 /// same inputs: the probe itself, evaluated by QuickJS.
 #[test]
@@ -236,7 +245,7 @@ fn the_javascript_engines_math_follows_the_profile() {
             vec!["**"]
         };
         let spec = spec_for(&skip);
-        let js = JsDweet::with_math("", JsOptions::default(), p).expect("engine");
+        let js = JsDweet::with_math("", probe_options(), p).expect("engine");
         let src = format!(
             "({probe})(JSON.parse({}))",
             serde_json::to_string(&spec.to_string()).expect("json")
@@ -277,7 +286,7 @@ fn exponent_operator_follows_firefox_and_node20() {
         }
         let s = &d["functions"]["**"];
         let spec = serde_json::json!({"**": {"expr": s["expr"], "inputs": s["inputs"]}});
-        let js = JsDweet::with_math("", JsOptions::default(), p).expect("engine");
+        let js = JsDweet::with_math("", probe_options(), p).expect("engine");
         let src = format!(
             "({probe})(JSON.parse({}))",
             serde_json::to_string(&spec.to_string()).expect("json")
