@@ -75,6 +75,7 @@ pub use capture::{capture, capture_with, frame_file_name, frame_png, raw_frame_f
 pub use color::{hsl_to_rgb, parse_css_color, Alpha, Color, RColor, R};
 pub use event::Event;
 pub use frames::{parse_frames, MAX_FRAME};
+pub use jsmath::{MathProfile, UnknownProfile};
 pub use jsnum::{js_number_to_string, to_int32, to_uint32, JsRandom};
 pub use program::{Dweet, PointerEvent, PointerKind, C, S, T};
 pub use runner::{

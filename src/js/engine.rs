@@ -165,9 +165,14 @@ fn text_of<'js>(ctx: &Ctx<'js>, v: Value<'js>) -> String {
 }
 
 impl Engine {
-    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed`, its heap charged
-    /// to `budget`.
-    pub fn new(host: &HostRef, seed: u32, budget: &Arc<Budget>) -> anyhow::Result<Engine> {
+    /// Starts an engine bound to `host`, with `Math.random` seeded by `seed`, `math`'s
+    /// functions as `Math.*`, and its heap charged to `budget`.
+    pub fn new(
+        host: &HostRef,
+        seed: u32,
+        budget: &Arc<Budget>,
+        math: crate::jsmath::MathProfile,
+    ) -> anyhow::Result<Engine> {
         let runtime = Runtime::new_with_alloc(BudgetAlloc {
             budget: budget.clone(),
         })
@@ -202,7 +207,7 @@ impl Engine {
                     ctx.eval_with_options(src, sloppy())
                         .map_err(|e| fail(&ctx, e))
                 };
-                let native = super::native::table(&ctx, host)?;
+                let native = super::native::table(&ctx, host, math)?;
                 let helpers: Object = run(SUPPORT_JS)?
                     .call((native.clone(),))
                     .map_err(|e| fail(&ctx, e))?;
