@@ -247,7 +247,9 @@ pub fn parse_size(s: &str) -> Result<usize, String> {
         .map_err(|_| format!("{s:?} is not a size: use a number of bytes or 512M, 8G"))?;
     let bytes = v * mul as f64;
     if !(bytes.is_finite() && bytes >= 0.0) || bytes > usize::MAX as f64 {
-        return Err(format!("{s:?} is not a size: use a number of bytes or 512M, 8G"));
+        return Err(format!(
+            "{s:?} is not a size: use a number of bytes or 512M, 8G"
+        ));
     }
     Ok(bytes as usize)
 }

@@ -26,8 +26,8 @@
 //! The library never prints: long runs report [`Event`]s to a callback.
 #![warn(missing_docs, missing_debug_implementations)]
 
-pub mod budget;
 mod atomic_write;
+pub mod budget;
 mod canvas;
 mod capture;
 pub mod clock;
@@ -42,8 +42,8 @@ pub mod jsnum;
 pub mod metrics;
 pub mod output;
 pub mod photon;
-mod program;
 pub mod port;
+mod program;
 pub mod record;
 pub mod registry;
 mod runner;
@@ -71,7 +71,9 @@ pub use canvas::{
     LineCap, LineJoin, Paint, Path2D, Shadow, TextAlign, TextBaseline, TextMetrics, DEFAULT_HEIGHT,
     DEFAULT_WIDTH, MAX_AREA, MAX_SIDE,
 };
-pub use capture::{capture, capture_with, frame_file_name, frame_png, raw_frame_file_name, CaptureOptions};
+pub use capture::{
+    capture, capture_with, frame_file_name, frame_png, raw_frame_file_name, CaptureOptions,
+};
 pub use color::{hsl_to_rgb, parse_css_color, Alpha, Color, RColor, R};
 pub use event::Event;
 pub use frames::{parse_frames, MAX_FRAME};

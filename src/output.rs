@@ -35,7 +35,14 @@ mod tests {
         assert_eq!(shorten("abcdef", 3), "abc… (3 more characters)");
         assert_eq!(shorten("ééééé", 2), "éé… (3 more characters)");
         let m = message(&"x".repeat(100_000_000));
-        assert!(m.ends_with("… (99998000 more characters)"), "{}", &m[1990..]);
-        assert_eq!(m.chars().count(), MAX_MESSAGE + "… (99998000 more characters)".len() - 2);
+        assert!(
+            m.ends_with("… (99998000 more characters)"),
+            "{}",
+            &m[1990..]
+        );
+        assert_eq!(
+            m.chars().count(),
+            MAX_MESSAGE + "… (99998000 more characters)".len() - 2
+        );
     }
 }

@@ -271,7 +271,10 @@ impl Context {
         };
         let filter = self.state.filter.clone();
         if !filter.apply_until(&mut layer, &|| self.past_deadline()) {
-            self.stopped_at_deadline(&format!("x.filter = {:?}", crate::output::shorten(filter.as_str(), 80)));
+            self.stopped_at_deadline(&format!(
+                "x.filter = {:?}",
+                crate::output::shorten(filter.as_str(), 80)
+            ));
             return;
         }
         if shadow.is_some() {

@@ -250,9 +250,7 @@ impl Context {
         let Some(b) = &self.budget else {
             return Some(Charge::default());
         };
-        let fits = usize::try_from(bytes)
-            .ok()
-            .and_then(|n| Charge::new(b, n));
+        let fits = usize::try_from(bytes).ok().and_then(|n| Charge::new(b, n));
         if fits.is_none() {
             b.refuse(|| {
                 format!(

@@ -382,8 +382,17 @@ impl Context {
             };
             if let (Some(view), Some(b)) = (seen, b) {
                 let (sx, sy) = (g.scale * condense, g.scale);
-                let skew = if g.face.fake_italic { FAKE_ITALIC_SKEW } else { 0.0 };
-                let mut bx = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+                let skew = if g.face.fake_italic {
+                    FAKE_ITALIC_SKEW
+                } else {
+                    0.0
+                };
+                let mut bx = (
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                );
                 for fx in [b.x_min as f64, b.x_max as f64] {
                     for fy in [b.y_min as f64, b.y_max as f64] {
                         let (ux, uy) = (ox + sx * (fx + skew * fy), oy - sy * fy);

@@ -1,10 +1,9 @@
 //! `dweet bench photon`: the photon dweet's speed on this machine (see [`dweet::photon::bench`]).
 //! Prints a short table, or `--json` with every figure and sample.
 
-use anyhow::{bail, Context as _, Result};
+use anyhow::{bail, Result};
 use clap::Args as ClapArgs;
 use dweet::photon::bench::{self, BenchConfig, BenchResult};
-use dweet::photon::models::ModelKind;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -144,9 +143,9 @@ pub fn write_table(out: &mut impl Write, r: &BenchResult) -> std::io::Result<()>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use dweet::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
+    use dweet::photon::models::ModelKind;
 
     fn parse(v: &[&str]) -> Result<BenchArgs, clap::Error> {
         let mut all = vec!["dweet", "bench"];

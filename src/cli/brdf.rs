@@ -5,7 +5,6 @@
 use anyhow::{Context as _, Result};
 use clap::Args as ClapArgs;
 use dweet::photon::brdf::{self, BrdfConfig, BrdfResult};
-use dweet::photon::models::ModelKind;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -210,9 +209,9 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use dweet::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
+    use dweet::photon::models::ModelKind;
 
     fn parse(v: &[&str]) -> Result<BrdfArgs, clap::Error> {
         let mut all = vec!["dweet", "brdf"];

@@ -6,7 +6,6 @@ use crate::cli::plot::{Plot, Scale, Series};
 use anyhow::{bail, Context as _, Result};
 use clap::Args as ClapArgs;
 use dweet::photon::converge::{self, ConvergeConfig, Report, Row};
-use dweet::photon::models::ModelKind;
 use dweet::photon::reference::{self, RefKey, Reference};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -96,11 +95,12 @@ impl ConvergeArgs {
             }
         }
         if let Some(p) = &self.plot {
-            let png = p
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+            let png = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
             if !png {
-                bail!("--plot {}: the plot is a PNG; name it FILE.png", p.display());
+                bail!(
+                    "--plot {}: the plot is a PNG; name it FILE.png",
+                    p.display()
+                );
             }
             check_writable(p).context("--plot")?;
         }
@@ -141,11 +141,19 @@ pub fn check_writable(p: &Path) -> Result<()> {
         _ => Path::new("."),
     };
     if !dir.is_dir() {
-        bail!("{}: the directory {} does not exist", p.display(), dir.display());
+        bail!(
+            "{}: the directory {} does not exist",
+            p.display(),
+            dir.display()
+        );
     }
     let md = std::fs::metadata(dir).with_context(|| format!("reading {}", dir.display()))?;
     if md.permissions().readonly() {
-        bail!("{}: the directory {} is read-only", p.display(), dir.display());
+        bail!(
+            "{}: the directory {} is read-only",
+            p.display(),
+            dir.display()
+        );
     }
     Ok(())
 }
@@ -386,9 +394,9 @@ pub fn plot(rep: &Report, path: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use dweet::photon::models::ModelKind;
     use crate::cli::args::{Args, Command};
     use clap::Parser;
+    use dweet::photon::models::ModelKind;
 
     fn parse(v: &[&str]) -> Result<ConvergeArgs, clap::Error> {
         let mut all = vec!["dweet", "converge"];

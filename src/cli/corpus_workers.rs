@@ -6,9 +6,9 @@
 //! result. Each outcome is passed to `on_outcome` as soon as it arrives (written to
 //! `--results` as a JSON line, so a killed run keeps what it finished).
 
+use anyhow::{Context as _, Result};
 use dweet::js::corpus::{self, Entry, Outcome};
 use dweet::js::JsOptions;
-use anyhow::{Context as _, Result};
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -74,9 +74,8 @@ impl Worker {
         }
         let mut reply = String::new();
         match self.stdout.read_line(&mut reply) {
-            Ok(n) if n > 0 => serde_json::from_str(&reply).map_err(|x| {
-                format!("InternalError: the worker's answer did not parse: {x}")
-            }),
+            Ok(n) if n > 0 => serde_json::from_str(&reply)
+                .map_err(|x| format!("InternalError: the worker's answer did not parse: {x}")),
             _ => Err(self.death()),
         }
     }

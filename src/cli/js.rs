@@ -159,7 +159,10 @@ impl dweet::Dweet for Reporting {
                     String::new()
                 };
                 if let Some(line) = self.log.record(&format!("{}{more}", r.first)) {
-                    crate::cli::say::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
+                    crate::cli::say::err_line(&format!(
+                        "dweet: {} frame {}: {line}",
+                        self.name, self.n
+                    ));
                 }
             }
             if let Some(e) = self.inner.last_error() {
@@ -169,7 +172,10 @@ impl dweet::Dweet for Reporting {
                     e.message.clone()
                 };
                 if let Some(line) = self.log.record(&text) {
-                    crate::cli::say::err_line(&format!("dweet: {} frame {}: {line}", self.name, self.n));
+                    crate::cli::say::err_line(&format!(
+                        "dweet: {} frame {}: {line}",
+                        self.name, self.n
+                    ));
                 }
             }
         }

@@ -109,7 +109,8 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = dweet::parse_frames(&a.frames).context("--frames")?;
     let (name, dweet) = match js::build(&a.js)? {
         Some((stem, d)) => {
-            a.dweet.check_applies("JavaScript given with --js or --code")?;
+            a.dweet
+                .check_applies("JavaScript given with --js or --code")?;
             (a.label.clone().unwrap_or(stem), d)
         }
         None => {
@@ -171,7 +172,8 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
     let on_event = move |e| shower.show(e);
     let dweet = match js::build(&a.js)? {
         Some((name, dweet)) => {
-            a.dweet.check_applies("JavaScript given with --js or --code")?;
+            a.dweet
+                .check_applies("JavaScript given with --js or --code")?;
             opts.name = name;
             dweet
         }

@@ -2,8 +2,8 @@
 //! know clap) and reads its names, aliases and one-line helps, so `--help`, the error for an
 //! unknown model and the list of models come from that one enum.
 
-use dweet::photon::models::ModelKind;
 use clap::builder::PossibleValue;
+use dweet::photon::models::ModelKind;
 
 /// A photon model as a command-line value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -48,9 +48,9 @@ pub use error::{JsError, JsErrorKind};
 use crate::budget::{Budget, Refusal};
 use crate::canvas::Context;
 use crate::program::{Dweet, PointerEvent, PointerKind};
-use std::sync::Arc;
 use engine::{Engine, Outcome, PointerProps};
 use host::HostRef;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// `Date.now()` at `t = 0`: 2024-01-02T00:00:00Z, the day the site's runner page last changed.

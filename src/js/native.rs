@@ -239,9 +239,10 @@ pub fn table<'js>(
     // Bytes left in the dweet's memory budget, so that an ImageData that would not fit
     // throws Chrome's RangeError before it is allocated (QuickJS's out-of-memory error cannot
     // be caught).
-    f!("memoryLeft", |x| x
-        .budget()
-        .map_or(f64::INFINITY, |b| b.limit().saturating_sub(b.used()) as f64));
+    f!("memoryLeft", |x| x.budget().map_or(
+        f64::INFINITY,
+        |b| b.limit().saturating_sub(b.used()) as f64
+    ));
     {
         // The ImageData's buffer is allocated by the dweet's JavaScript (context.js), so that
         // it counts against the memory budget; this fills it.

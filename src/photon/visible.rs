@@ -107,7 +107,11 @@ impl VisibleMap {
         let d = c[0].wrapping_sub(first) as u32;
         if row[row.len() - 1].wrapping_sub(first) as u32 == row.len() as u32 - 1 {
             // Consecutive keys: the slot by subtraction.
-            return if d < row.len() as u32 { Some(a + d) } else { None };
+            return if d < row.len() as u32 {
+                Some(a + d)
+            } else {
+                None
+            };
         }
         row.binary_search(&c[0]).ok().map(|i| a + i as u32)
     }

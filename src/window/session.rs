@@ -307,7 +307,8 @@ impl Session {
         self.runner.set_live_budget(Some(left / calls_left.max(1)));
         let r = self.runner.step();
         for note in self.runner.take_notes() {
-            self.events.push(Event::Note(format!("{}: {note}", self.name)));
+            self.events
+                .push(Event::Note(format!("{}: {note}", self.name)));
         }
         self.in_u += r.elapsed;
         self.report(&r);

@@ -173,18 +173,29 @@ fn rows2_6_huge_text_is_drawn_within_budget_and_time() {
     assert_clean_exit(&r);
     assert_peak_under(&r, 768 * MIB);
     assert!(r.wall < Duration::from_secs(30), "{:?}", r.wall);
-    let (s, short) = capture("text-short", "x.fillText('A'.repeat(400),0,50)", "0", "768M");
+    let (s, short) = capture(
+        "text-short",
+        "x.fillText('A'.repeat(400),0,50)",
+        "0",
+        "768M",
+    );
     assert_clean_exit(&s);
     assert!(
         png(&out, 0) == png(&short, 0)
-            || r.stderr.contains("ran past the frame's time limit and was stopped"),
+            || r.stderr
+                .contains("ran past the frame's time limit and was stopped"),
         "{}",
         r.stderr
     );
     // Row 6: a million glyphs, four frames: each call draws what shows, within the limit.
     let (r, out) = capture("text6", "x.fillText('A'.repeat(1e6),0,50)", "3", "768M");
     assert_clean_exit(&r);
-    let (s, short) = capture("text6-short", "x.fillText('A'.repeat(400),0,50)", "3", "768M");
+    let (s, short) = capture(
+        "text6-short",
+        "x.fillText('A'.repeat(400),0,50)",
+        "3",
+        "768M",
+    );
     assert_clean_exit(&s);
     // Drawn as the short text is; on a loaded machine a call may pass 4.1 s, and then the
     // dweet is paused there, as the site pauses it, and says so.
@@ -222,9 +233,21 @@ fn row3_image_data_counts_against_the_budget() {
 fn row4_long_messages_are_shortened_and_counted() {
     let (r, _) = capture("messages", "throw 'x'.repeat(4e6)+frame", "400", "512M");
     assert_clean_exit(&r);
-    assert!(r.stderr.len() < 20_000, "{} bytes of stderr", r.stderr.len());
-    assert!(r.stderr.contains("more characters)"), "{}", &r.stderr[..2500]);
-    assert!(r.stderr.contains("repeated 100 times"), "{}", r.stderr.len());
+    assert!(
+        r.stderr.len() < 20_000,
+        "{} bytes of stderr",
+        r.stderr.len()
+    );
+    assert!(
+        r.stderr.contains("more characters)"),
+        "{}",
+        &r.stderr[..2500]
+    );
+    assert!(
+        r.stderr.contains("repeated 100 times"),
+        "{}",
+        r.stderr.len()
+    );
     assert_peak_under(&r, 512 * MIB);
     let (r, _) = capture("message-1e8", "throw 'x'.repeat(1e8)", "0", "1G");
     assert_clean_exit(&r);
@@ -249,7 +272,14 @@ fn row5_threads_are_capped() {
         );
         assert!(r.wall < Duration::from_secs(10));
     }
-    let r = run(&["capture", "photon", "--threads", "300", "--out", "/nonexistent"]);
+    let r = run(&[
+        "capture",
+        "photon",
+        "--threads",
+        "300",
+        "--out",
+        "/nonexistent",
+    ]);
     assert_eq!(r.status.code(), Some(2));
     assert!(r.stderr.contains("256"), "{}", r.stderr);
 }
@@ -330,7 +360,10 @@ fn row10_microtasks_run_after_each_call() {
     assert_clean_exit(&r);
     let (s, direct) = capture("promise-direct", "x.fillRect(0,0,500,500)", "0", "256M");
     assert_clean_exit(&s);
-    assert!(png(&out, 0) == png(&direct, 0), "the Promise job did not draw");
+    assert!(
+        png(&out, 0) == png(&direct, 0),
+        "the Promise job did not draw"
+    );
     let (r, _) = capture(
         "promises",
         "for(i=2e5;i--;)Promise.resolve().then(()=>0)",
@@ -354,7 +387,11 @@ fn row10_microtasks_run_after_each_call() {
         "256M",
     );
     assert_clean_exit(&r);
-    assert!(r.stderr.contains("Frame timed out, paused dweet."), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("Frame timed out, paused dweet."),
+        "{}",
+        r.stderr
+    );
 }
 
 // Row 11: lone surrogates in style properties are taken as Chrome takes them, and no error
@@ -462,7 +499,14 @@ fn row14_plot_paths_are_checked_first() {
 // The smaller ones: flags that do not apply, `--js -` from /dev/zero, `c.width=1e9`.
 #[test]
 fn smaller_rows_flags_stdin_and_width() {
-    let r = run(&["capture", "default", "--model", "nosuch", "--out", "/nonexistent"]);
+    let r = run(&[
+        "capture",
+        "default",
+        "--model",
+        "nosuch",
+        "--out",
+        "/nonexistent",
+    ]);
     assert_eq!(r.status.code(), Some(2));
     assert!(
         r.stderr.contains("--model only apply to the photon dweet"),
@@ -479,7 +523,11 @@ fn smaller_rows_flags_stdin_and_width() {
     assert!(r.stderr.contains("longer than 16 MiB"), "{}", r.stderr);
     assert!(r.peak_kib < 200 * 1024, "{} KiB", r.peak_kib);
     let (r, _) = capture("width", "c.width=1e9;throw [c.width,c.height]", "0", "256M");
-    assert!(r.stderr.contains("frame 0: 1000000000,1080"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("frame 0: 1000000000,1080"),
+        "{}",
+        r.stderr
+    );
 }
 
 fn corpus_file(dir: &Path, dweets: &[(u64, &str)]) -> PathBuf {
@@ -511,7 +559,10 @@ fn corpus_isolates_each_dweet() {
         &[
             (1, "x.fillRect(0,0,9,9)"),
             (2, "c.width=16383;c.height=16383;x.fillRect(0,0,9,9)"),
-            (3, "x.filter='blur(20px) '.repeat(400);x.fillRect(9,9,99,99)"),
+            (
+                3,
+                "x.filter='blur(20px) '.repeat(400);x.fillRect(9,9,99,99)",
+            ),
             (4, "d=x.getImageData(0,0,1e5,1e5);throw d.data"),
             (5, "throw 'x'.repeat(1e7)"),
             (6, "x.fillRect(0,0,9,9)"),
@@ -545,14 +596,23 @@ fn corpus_isolates_each_dweet() {
     assert_eq!(two["kind"], "crash", "{two}");
     assert!(two["error"].as_str().unwrap().contains("SIGABRT"), "{two}");
     assert_eq!(by_id(3)["status"], "clean");
-    assert!(by_id(3)["refused"].as_str().unwrap().contains("nothing drawn"));
+    assert!(by_id(3)["refused"]
+        .as_str()
+        .unwrap()
+        .contains("nothing drawn"));
     assert!(by_id(4)["error"]
         .as_str()
         .unwrap()
         .starts_with("RangeError: Failed to execute 'getImageData'"));
-    assert!(by_id(5)["error"].as_str().unwrap().ends_with("(9998000 more characters)"));
+    assert!(by_id(5)["error"]
+        .as_str()
+        .unwrap()
+        .ends_with("(9998000 more characters)"));
     // Written as they came: one line per dweet in the results file.
-    let mut ids: Vec<u64> = results(&res).iter().map(|r| r["id"].as_u64().unwrap()).collect();
+    let mut ids: Vec<u64> = results(&res)
+        .iter()
+        .map(|r| r["id"].as_u64().unwrap())
+        .collect();
     ids.sort_unstable();
     assert_eq!(ids, vec![1, 2, 3, 4, 5, 6]);
 }
@@ -584,7 +644,10 @@ fn a_killed_corpus_run_keeps_its_results() {
     .unwrap();
     let started = Instant::now();
     while results(&res).len() < 4 {
-        assert!(started.elapsed() < Duration::from_secs(60), "no results yet");
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no results yet"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     c.kill().unwrap();

@@ -4,10 +4,10 @@
 
 mod args;
 mod capture;
+#[cfg(feature = "js")]
+mod limits;
 mod module_docs;
 mod outside_crate;
 mod panics;
-#[cfg(feature = "js")]
-mod limits;
 mod port;
 mod record;

@@ -35,7 +35,10 @@ fn date_and_performance_follow_the_frame_clock() {
     );
     assert_eq!(msgs[0], want);
     let second = msgs[1].split(',').take(2).collect::<Vec<_>>();
-    assert_eq!(second[0], dweet::js_number_to_string(dweet::js::DATE_EPOCH_MS + t1));
+    assert_eq!(
+        second[0],
+        dweet::js_number_to_string(dweet::js::DATE_EPOCH_MS + t1)
+    );
 }
 
 #[test]
@@ -45,13 +48,18 @@ fn a_long_native_call_stops_at_the_deadline_and_pauses_the_dweet() {
         ..Default::default()
     };
     // 300 blurs over the whole canvas take seconds; the deadline stops them.
-    let code = "u.n=(u.n|0)+1;x.filter='blur(1px) invert(1) '.repeat(300);x.fillRect(0,0,1920,1080)";
+    let code =
+        "u.n=(u.n|0)+1;x.filter='blur(1px) invert(1) '.repeat(300);x.fillRect(0,0,1920,1080)";
     let mut d = JsDweet::new(code, opts).unwrap();
     let mut x = Context::new();
     let started = std::time::Instant::now();
     x.set_frame(1);
     d.frame(0.0, &mut x);
-    assert!(started.elapsed() < Duration::from_secs(3), "{:?}", started.elapsed());
+    assert!(
+        started.elapsed() < Duration::from_secs(3),
+        "{:?}",
+        started.elapsed()
+    );
     assert!(d.timed_out());
     assert_eq!(
         d.last_error().map(|e| e.message.as_str()),
@@ -62,5 +70,9 @@ fn a_long_native_call_stops_at_the_deadline_and_pauses_the_dweet() {
         .is_some_and(|r| r.first.contains("time limit")));
     x.set_frame(2);
     d.frame(dweet::clock::t_of(1), &mut x);
-    assert_eq!(d.eval_string("u.n").as_deref(), Ok("1"), "u was called again");
+    assert_eq!(
+        d.eval_string("u.n").as_deref(),
+        Ok("1"),
+        "u was called again"
+    );
 }

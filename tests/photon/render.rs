@@ -145,7 +145,10 @@ fn light_reaching_the_floors_edges() {
     let mut ratios = Vec::new();
     for (model, frames) in [("dweet", 45), ("cube", 1), ("ideal", 1)] {
         let photons = if model == "dweet" { "8320" } else { "374400" };
-        let (d, _) = run(cfg(&[("model", model), ("photons", photons), ("map", "full")]), frames);
+        let (d, _) = run(
+            cfg(&[("model", model), ("photons", photons), ("map", "full")]),
+            frames,
+        );
         let r = floor_strip(&d, 0, 2) / floor_strip(&d, 4, 8);
         eprintln!("{model}: edge/inner floor ratio {r:.3}");
         ratios.push(r);

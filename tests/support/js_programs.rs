@@ -174,7 +174,6 @@ pub const INTERNALS: &[&str] = &[
     "InternalError: panic",
 ];
 
-
 /// Runs `code` twice: panics on a binding-internal message or two runs that differ.
 pub fn check(code: &str) {
     let (msgs, pixels) = run(code);

@@ -803,11 +803,7 @@ fn watch_reloads_the_saved_file_and_keeps_the_last_good_dweet_on_a_syntax_error(
     std::fs::write(&tmp, "x.fillStyle='#00f';x.fillRect(0,0,2e3,2e3)").unwrap();
     std::fs::rename(&tmp, &file).unwrap();
     wait_colour(0x0000ff, "the blue second version after the save");
-    assert!(
-        live.title().contains("| frame "),
-        "{}",
-        live.title()
-    );
+    assert!(live.title().contains("| frame "), "{}", live.title());
     // A syntax error: the title says so, and the blue version keeps running.
     std::fs::write(&file, "x.fillStyle='#0f0';x.fillRect(0,0,2e3,").unwrap();
     wait_for(30, "the syntax error in the title", || {
@@ -815,8 +811,15 @@ fn watch_reloads_the_saved_file_and_keeps_the_last_good_dweet_on_a_syntax_error(
     });
     let before = title_frame(&live.title()).unwrap();
     std::thread::sleep(Duration::from_millis(500));
-    assert_eq!(window_centre(&live), 0x0000ff, "the last good version still shows");
-    assert!(title_frame(&live.title()).unwrap() > before, "and still runs");
+    assert_eq!(
+        window_centre(&live),
+        0x0000ff,
+        "the last good version still shows"
+    );
+    assert!(
+        title_frame(&live.title()).unwrap() > before,
+        "and still runs"
+    );
     // Fixed again: reloads, from frame 0.
     std::fs::write(&file, "x.fillStyle='#0f0';x.fillRect(0,0,2e3,2e3)").unwrap();
     wait_colour(0x00ff00, "the green fixed version");
@@ -839,7 +842,10 @@ fn watch_reloads_the_saved_file_and_keeps_the_last_good_dweet_on_a_syntax_error(
     live.keys(&["q"]);
     let (status, err) = live.exit(20);
     assert!(status.success(), "{err}");
-    assert!(err.contains("not reloaded"), "the syntax error on stderr: {err}");
+    assert!(
+        err.contains("not reloaded"),
+        "the syntax error on stderr: {err}"
+    );
     assert!(err.contains("reloaded, from frame 0"), "{err}");
 }
 

@@ -220,7 +220,11 @@ mod tests {
                 &mut hits,
             );
             assert!(!capped);
-            let mut rm = ReplayModel { t, carry: step };
+            let mut rm = ReplayModel {
+                t,
+                carry: step,
+                math: crate::jsmath::MathProfile::Node20,
+            };
             let mut first = None;
             march_fly(
                 crate::photon::scene::solid_js_fast,
