@@ -373,11 +373,16 @@ fn thrown_numbers(code: &str) -> Vec<f64> {
         .collect()
 }
 
-/// `expr` evaluated by the JS engine for `i = 0..n`.
+/// `expr` evaluated by the JS engine for `i = 0..n`, 50 values per thrown message (the host
+/// shortens a message past 2000 characters, as docs/limits.md says).
 fn js_numbers(expr: &str, n: usize) -> Vec<f64> {
-    let v = thrown_numbers(&format!(
-        "var r=[];for(var i=0;i<{n};i++)r.push({expr});throw r.join(' ')"
-    ));
+    let mut v = Vec::with_capacity(n);
+    for start in (0..n).step_by(50) {
+        let end = (start + 50).min(n);
+        v.extend(thrown_numbers(&format!(
+            "var r=[];for(var i={start};i<{end};i++)r.push({expr});throw r.join(' ')"
+        )));
+    }
     assert_eq!(v.len(), n);
     v
 }

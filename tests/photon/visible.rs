@@ -151,7 +151,7 @@ fn scale_15_peak_rss_is_under_200_mib() {
     let out = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "scale_15_peak_rss_is_under_200_mib",
+            "visible::scale_15_peak_rss_is_under_200_mib",
             "--nocapture",
             "--test-threads",
             "1",
