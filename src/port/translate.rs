@@ -1605,8 +1605,10 @@ mod tests {
         assert!(t.code.contains("x.set_canvas_width(1920.0);"), "{}", t.code);
         assert!(t.code.contains("while i < 9.0 {"), "{}", t.code);
         assert!(
-            t.code
-                .contains("x.fill_rect(400.0 + i * 100.0 + S(t) * 300.0, 400.0, 50.0, 200.0);"),
+            // Every binary operation in parentheses: JavaScript's left-to-right order, spelled out.
+            t.code.contains(
+                "x.fill_rect((400.0 + (i * 100.0)) + (S(t) * 300.0), 400.0, 50.0, 200.0);"
+            ),
             "{}",
             t.code
         );
