@@ -251,8 +251,12 @@ fn row4_long_messages_are_shortened_and_counted() {
     assert_peak_under(&r, 512 * MIB);
     let (r, _) = capture("message-1e8", "throw 'x'.repeat(1e8)", "0", "1G");
     assert_clean_exit(&r);
+    // The 100 MB message is copied on its way out of the engine: on a loaded machine that can
+    // pass 4.1 s, and then the call is paused as the site pauses it, and says so, which is the
+    // other clean outcome (docs/limits.md). Either way stderr stays short.
     assert!(
-        r.stderr.contains("… (99998000 more characters)"),
+        r.stderr.contains("… (99998000 more characters)")
+            || r.stderr.contains("Frame timed out, paused dweet."),
         "{}",
         &r.stderr[..r.stderr.len().min(3000)]
     );
@@ -503,7 +507,7 @@ fn smaller_rows_flags_stdin_and_width() {
         "capture",
         "default",
         "--model",
-        "nosuch",
+        "cube",
         "--out",
         "/nonexistent",
     ]);

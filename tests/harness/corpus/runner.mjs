@@ -61,7 +61,7 @@ if (DONT_CONTEXTIFY === undefined) {
  * pngjs 7.0.0) and resolved from there, so the two harnesses share one install.
  */
 function loadCanvas() {
-  const req = createRequire(join(ROOT, 'tests', 'skia', 'package.json'));
+  const req = createRequire(join(ROOT, 'tests', 'harness', 'skia', 'package.json'));
   try {
     return req('@napi-rs/canvas');
   } catch (e) {
