@@ -69,7 +69,7 @@ function captureOne(bin, d, a, framesDir, work) {
       const written = [];
       try {
         for (const f of readdirSync(out)) {
-          const m = /-(\d{6})\.png$/.exec(f);
+          const m = /-(\d{6})(?:-raw)?\.png$/.exec(f); // `--raw` frames are NAME-000030-raw.png
           if (!m) continue;
           renameSync(join(out, f), join(framesDir, frameFile(d.id, Number(m[1]))));
           written.push(Number(m[1]));
