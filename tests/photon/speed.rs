@@ -18,7 +18,8 @@ fn bench_json(args: &[&str]) -> serde_json::Value {
 
 #[test]
 fn bench_json_has_its_fields() {
-    for model in ["fast", "dweet"] {
+    // `dweet` is the replay model's old name, still accepted; the JSON names it `replay`.
+    for (model, named) in [("fast", "fast"), ("dweet", "replay")] {
         let j = bench_json(&[
             "--model",
             model,
@@ -31,7 +32,7 @@ fn bench_json_has_its_fields() {
             "--frames",
             "2",
         ]);
-        assert_eq!(j["model"], model);
+        assert_eq!(j["model"], named);
         assert_eq!(j["threads"], 2);
         assert_eq!(j["repeats"], 3);
         let num = |k: &str| j[k].as_f64().unwrap_or_else(|| panic!("{k} in {j}"));

@@ -19,7 +19,7 @@ console.log(`${js.browser} against ${dir}`);
 console.log('| frame | PSNR | differing pixels |');
 console.log('|---:|---:|---:|');
 for (const [n, c] of Object.entries(js.canvas).sort((a, b) => a[0] - b[0])) {
-  const f = files.find((x) => x.endsWith(`-${String(n).padStart(6, '0')}.png`));
+  const f = files.find((x) => x.endsWith(`-${String(n).padStart(6, '0')}.png`) || x.endsWith(`-${String(n).padStart(6, '0')}-raw.png`));
   if (!f) {
     console.log(`| ${n} | (no frame of ours) | |`);
     continue;

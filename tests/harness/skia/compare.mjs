@@ -57,7 +57,7 @@ export function dweetSettings(config, name) {
 }
 
 function fileName(name, n) {
-  return `${name}-${String(n).padStart(6, '0')}.png`;
+  return `${name}-${String(n).padStart(6, '0')}-raw.png`; // `capture --raw` names its frames so
 }
 
 /** Runs `dweet capture NAME --raw` for the frames; resolves to { ok, stderr }. */
