@@ -81,7 +81,7 @@ fn bench_json_has_its_fields() {
         if model == "fast" {
             assert!(kernel.starts_with("fast"), "{kernel}");
         } else {
-            assert_eq!(kernel, model);
+            assert_eq!(kernel, named);
         }
     }
 }
