@@ -12,7 +12,7 @@
 //!   implicit globals and properties on `u` persist across frames; `frame` is n+1 in call n;
 //! - `x` and `c` are objects whose prototypes carry the methods, getters and setters (so
 //!   `with(x)` finds them), converting arguments as WebIDL does before calling the
-//!   [`Context`] method of the same name (see context.js and [`native`]);
+//!   [`Context`] method of the same name (see context.js and `native.rs`);
 //! - `Math.random` is mulberry32 seeded with [`JsOptions::seed`] (default 0) before the dweet
 //!   runs (prelude.js, the same file the Node harness installs), so runs are deterministic;
 //! - an exception in `u` is kept as [`JsDweet::last_error`] and shown as the status; the next

@@ -16,7 +16,7 @@
 //! - [`brdf`]: the instrument that measures what a flat surface does with photons;
 //! - [`error`], [`reference`](mod@reference), [`converge`]: how good an image is against a cached reference
 //!   after a given run time, and the cheap estimate the window title shows;
-//! - [`bench`](mod@bench): the speed measurements of `dweet bench photon`; [`format`]: numbers for people.
+//! - [`bench`](mod@bench): the speed measurements of `dweet bench photon`; [`format`](mod@format): numbers for people.
 //!
 //! Headless runs give the same pixels for any thread count: the parallel models seed each
 //! photon from its index (or deal photons to a fixed set of chains), and counts are integers

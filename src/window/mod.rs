@@ -3,11 +3,11 @@
 //! The canvas is shown as the site shows it ([`crate::display`]): the 16:9 frame, scaled to
 //! the window with its aspect kept and letterboxed over white. The parts:
 //!
-//! - [`session`]: the rules of a live run (keys, pause, step, speed, errors, screenshots),
+//! - `session`: the rules of a live run (keys, pause, step, speed, errors, screenshots),
 //!   with no window in it, so they are unit-tested;
-//! - [`pacing`]: the site's 60 Hz cap without catch-up, and the fps / time-in-`u` meters;
-//! - [`keys`]: the key table; [`title`]: the title line;
-//! - [`app`]: the winit handler that joins them to a window and a softbuffer surface.
+//! - `pacing`: the site's 60 Hz cap without catch-up, and the fps / time-in-`u` meters;
+//! - `keys`: the key table; `title`: the title line;
+//! - `app`: the winit handler that joins them to a window and a softbuffer surface.
 //!
 //! With no display (no `DISPLAY` or `WAYLAND_DISPLAY`, or an X server that cannot be reached),
 //! [`run`] returns a one-line error that names the headless command instead. It never panics:
