@@ -37,6 +37,7 @@ function parseArgs(argv) {
     else if (k === '--out') a.out = val();
     else if (k === '--jobs') a.jobs = Math.max(1, whole(val()));
     else if (k === '--corpus') a.corpus = val();
+    else if (k === '--browser') a.browser = val(); // whose Math: node20 against Node's Skia
     else throw new Error(`unknown argument ${k}`);
   }
   if (!a.bin) throw new Error('--bin PATH (the dweet binary, with capture --js) is required');
@@ -51,7 +52,7 @@ function captureOne(bin, d, a, framesDir, work) {
   const file = join(dir, `${d.id}.js`);
   writeFileSync(file, d.code, 'utf8');
   const out = join(dir, 'out');
-  const args = ['capture', '--js', file, '--seed', String(a.seed), '--frames', a.pngFrames.join(','), '--raw', '--out', out];
+  const args = [...(a.browser ? ['--browser', a.browser] : []), 'capture', '--js', file, '--seed', String(a.seed), '--frames', a.pngFrames.join(','), '--raw', '--out', out];
   const t0 = performance.now();
   return new Promise((resolve) => {
     const p = spawn(bin, args, { stdio: ['ignore', 'ignore', 'pipe'] });

@@ -54,5 +54,5 @@ if [ -z "$bin" ]; then
   echo "tests/harness/corpus: no target/{release,debug}/dweet with 'capture --js' (build it with the JS engine, or set DWEET_CORPUS_BIN); Node reference only, no comparison"
   exit 0
 fi
-node "$here/ours_run.mjs" --bin "$bin" "${common[@]}" --out "$out/ours"
+node "$here/ours_run.mjs" --bin "$bin" --browser node20 "${common[@]}" --out "$out/ours"   # Node is V8: node20 Math
 exec node "$here/compare.mjs" --ours "$out/ours" --node "$out/node" --json "$out/compare.json"

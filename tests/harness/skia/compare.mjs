@@ -63,7 +63,8 @@ function fileName(name, n) {
 /** Runs `dweet capture NAME --raw` for the frames; resolves to { ok, stderr }. */
 function captureRust(bin, name, frames, dir) {
   return new Promise((resolve) => {
-    const p = spawn(bin, ['capture', name, '--raw', '--frames', frames.join(','), '--out', dir], {
+    // The harness is Node (V8, fdlibm): compare under the node20 Math profile.
+    const p = spawn(bin, ['--browser', 'node20', 'capture', name, '--raw', '--frames', frames.join(','), '--out', dir], {
       stdio: ['ignore', 'ignore', 'pipe'],
     });
     let stderr = '';
