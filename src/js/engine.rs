@@ -45,9 +45,30 @@ fn rounded(size: usize) -> Option<usize> {
     size.checked_add(7).map(|s| s / 8 * 8 + HEADER)
 }
 
+impl BudgetAlloc {
+    /// Charges `n` bytes of heap, or records the refusal, so that an out-of-memory error the
+    /// dweet's code never sees (one inside a Promise job becomes a rejection nobody handles)
+    /// is still reported by the host.
+    fn charge(&self, n: usize) -> bool {
+        let ok = self.budget.try_charge(n);
+        if !ok {
+            let b = &self.budget;
+            b.refuse(|| {
+                format!(
+                    "the JavaScript heap could not grow by {}: {} of the {} memory budget in use",
+                    crate::budget::bytes_text(n as u64),
+                    crate::budget::bytes_text(b.used() as u64),
+                    crate::budget::bytes_text(b.limit() as u64),
+                )
+            });
+        }
+        ok
+    }
+}
+
 unsafe impl Allocator for BudgetAlloc {
     fn alloc(&mut self, size: usize) -> *mut u8 {
-        let Some(n) = rounded(size).filter(|&n| self.budget.try_charge(n)) else {
+        let Some(n) = rounded(size).filter(|&n| self.charge(n)) else {
             return std::ptr::null_mut();
         };
         let p = RustAllocator.alloc(size);
@@ -61,7 +82,7 @@ unsafe impl Allocator for BudgetAlloc {
         let Some(total) = count.checked_mul(size).filter(|&t| t > 0) else {
             return std::ptr::null_mut();
         };
-        let Some(n) = rounded(total).filter(|&n| self.budget.try_charge(n)) else {
+        let Some(n) = rounded(total).filter(|&n| self.charge(n)) else {
             return std::ptr::null_mut();
         };
         let p = RustAllocator.calloc(1, total);
@@ -88,7 +109,7 @@ unsafe impl Allocator for BudgetAlloc {
         let Some(new) = rounded(new_size) else {
             return std::ptr::null_mut();
         };
-        if new > old && !self.budget.try_charge(new - old) {
+        if new > old && !self.charge(new - old) {
             return std::ptr::null_mut();
         }
         let p = RustAllocator.realloc(ptr, new_size);

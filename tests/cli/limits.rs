@@ -383,12 +383,14 @@ fn row10_microtasks_run_after_each_call() {
         r.stderr
     );
     assert_peak_under(&r, 256 * MIB);
-    // A queue that never empties times out like a loop.
+    // A queue that never empties times out like a loop. Each job of this chain keeps the
+    // promise before it pending, so it also grows the heap (about 120 MB/s here): with room
+    // for 4.1 s of it, it can only time out.
     let (r, _) = capture(
         "promise-loop",
         "f=()=>Promise.resolve().then(f);f()",
         "0,1",
-        "256M",
+        "2G",
     );
     assert_clean_exit(&r);
     assert!(
@@ -396,6 +398,23 @@ fn row10_microtasks_run_after_each_call() {
         "{}",
         r.stderr
     );
+    // In a small budget the same chain runs out of memory inside a job, where the error
+    // becomes a rejection nobody handles: the host still says so (a browser's tab would
+    // crash), or, on a slow machine, the frame times out first. It is never silent.
+    let (r, _) = capture(
+        "promise-oom",
+        "f=()=>Promise.resolve().then(f);f()",
+        "0,1",
+        "64M",
+    );
+    assert_clean_exit(&r);
+    assert!(
+        r.stderr.contains("the JavaScript heap could not grow by")
+            || r.stderr.contains("Frame timed out, paused dweet."),
+        "{}",
+        r.stderr
+    );
+    assert_peak_under(&r, 64 * MIB);
 }
 
 // Row 11: lone surrogates in style properties are taken as Chrome takes them, and no error
