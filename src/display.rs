@@ -87,13 +87,31 @@ fn straight_over(src: &Pixmap, bg: [u8; 3], lut: &[u8; 256], out: &mut Pixmap) {
         let v = s as u32 + ((d as u32 * (255 - a as u32) + 255) >> 8);
         lut[v.min(255) as usize]
     };
-    for (o, p) in top.chunks_exact_mut(4).zip(src.data().chunks_exact(4)) {
-        let a = p[3];
-        o[0] = over(p[0], bg[0], a);
-        o[1] = over(p[1], bg[1], a);
-        o[2] = over(p[2], bg[2], a);
-        o[3] = 255;
-    }
+    // Rows in parallel, eight at a time, on the global pool: each pixel depends only on its
+    // own canvas pixel, so the split cannot change a pixel.
+    // A black pixel of alpha `a` (the photon dweet's ink) shows as `black[a]`: the same sums
+    // with the colour at 0, worked out once.
+    let black: [[u8; 4]; 256] = std::array::from_fn(|a| {
+        let a = a as u8;
+        [over(0, bg[0], a), over(0, bg[1], a), over(0, bg[2], a), 255]
+    });
+    let band = 8 * 4 * w;
+    use rayon::prelude::*;
+    top.par_chunks_mut(band)
+        .zip(src.data()[..4 * w * rows].par_chunks(band))
+        .for_each(|(top, src)| {
+            for (o, p) in top.chunks_exact_mut(4).zip(src.chunks_exact(4)) {
+                let a = p[3];
+                if p[0] | p[1] | p[2] == 0 {
+                    o.copy_from_slice(&black[a as usize]);
+                } else {
+                    o[0] = over(p[0], bg[0], a);
+                    o[1] = over(p[1], bg[1], a);
+                    o[2] = over(p[2], bg[2], a);
+                    o[3] = 255;
+                }
+            }
+        });
     rest.fill(255);
 }
 
@@ -358,7 +376,15 @@ mod tests {
 
     #[test]
     fn fast_path_is_tiny_skia_bit_for_bit() {
-        let sizes = [(128, 1080), (200, 50), (300, 169), (3840, 100), (7, 3)];
+        let sizes = [
+            (128, 1080),
+            (200, 50),
+            (300, 169),
+            (3840, 100),
+            (7, 3),
+            (1024, 576), // the photon dweet at scale 8: runs of one or two pixels
+            (1152, 648), // scale 9
+        ];
         let styles = [
             "filter:invert(1",
             "",
@@ -383,7 +409,7 @@ mod tests {
                 fast += fast_path(&x, 1920, 1080).is_some() as u32;
             }
         }
-        assert_eq!(fast, 5 * 6); // all but the transparent background
+        assert_eq!(fast, 7 * 6); // all but the transparent background
                                  // Black ink only, as the photon dweet draws: the grey-background shortcut.
         for css in [
             "filter:invert(1",
@@ -400,12 +426,24 @@ mod tests {
             let b = render_frame_skia(&x, 1920, 1080).unwrap();
             assert!(a.data() == b.data(), "black ink, {css:?}");
         }
-        // A smaller frame, as a window shows it.
-        let x = noise(128, 1080, 99);
-        assert_eq!(
-            render_frame(&x, 640, 360).unwrap().data(),
-            render_frame_skia(&x, 640, 360).unwrap().data()
-        );
+        // Smaller frames, as a window shows them: upscaled, and shown smaller than the canvas
+        // (the photon dweet at scales 8 and 15 in a 960-wide window).
+        for (w, h, fw, fh) in [
+            (128, 1080, 640, 360),
+            (1024, 576, 960, 540),
+            (1920, 1080, 960, 540),
+            (1920, 1080, 1283, 722),
+        ] {
+            for css in ["filter:invert(1", "", "background:#102030"] {
+                let mut x = noise(w, h, 99 + w as u64);
+                x.set_style(css);
+                assert_eq!(
+                    render_frame(&x, fw, fh).unwrap().data(),
+                    render_frame_skia(&x, fw, fh).unwrap().data(),
+                    "{w}x{h} in {fw}x{fh}, {css:?}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -39,9 +39,39 @@ pub enum Event {
     HostError(String),
     /// A note worth telling the user (a setting that fell back, keys dropped).
     Note(String),
+    /// A live window closed: the rate it kept over the whole run (the frames shown while
+    /// running, the seconds they span, the time spent in `u`) and the dweet's last status
+    /// line. `dweet run --report` prints it; it is the real rate, as the window showed it.
+    Finished {
+        /// The dweet's name.
+        name: String,
+        /// Frames shown while running (not paused).
+        frames: u64,
+        /// Seconds from the first of those frames to the last.
+        seconds: f64,
+        /// Mean milliseconds in `u` per shown frame.
+        u_ms: f64,
+        /// The dweet's own status at the end (the photon dweet: photons, photons/s, error).
+        status: Option<String>,
+    },
 }
 
 impl Event {
+    /// For [`Event::Finished`]: shown frames per second over the run (the first frame starts
+    /// the clock); `None` for other events.
+    pub fn fps(&self) -> Option<f64> {
+        match self {
+            Event::Finished {
+                frames, seconds, ..
+            } => Some(if *seconds > 0.0 {
+                frames.saturating_sub(1) as f64 / seconds
+            } else {
+                0.0
+            }),
+            _ => None,
+        }
+    }
+
     /// The line the `dweet` binary prints for this event on stderr, or `None` for the
     /// events it shows some other way (paths on stdout, progress as a bar).
     pub fn stderr_line(&self) -> Option<String> {
@@ -51,6 +81,7 @@ impl Event {
             }
             Event::HostError(msg) | Event::Note(msg) => Some(format!("dweet: {msg}")),
             Event::Progress { .. }
+            | Event::Finished { .. }
             | Event::Written(_)
             | Event::Screenshot(_)
             | Event::Recorded(_) => None,

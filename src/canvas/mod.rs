@@ -168,6 +168,17 @@ impl Context {
         self.width = width.min(i32::MAX as u32);
         self.height = height.min(i32::MAX as u32);
         let area = self.width as u64 * self.height as u64;
+        let same = |p: &Pixmap| (p.width(), p.height()) == (self.width, self.height);
+        if let Some(p) = self.pixmap.as_mut().filter(|p| same(p)) {
+            // The same size again (`c.width=c.width`, each frame of most dweets): the bitmap
+            // is cleared in place, as a new one would be, without a fresh allocation whose
+            // pages fault in on first touch (8 MB at 1920x1080).
+            p.fill(tiny_skia::Color::TRANSPARENT);
+            self.state = DrawState::default();
+            self.stack.clear();
+            self.path = self.path.emptied();
+            return;
+        }
         self.pixmap = None;
         self.pixmap_charge = Charge::default();
         if area != 0 && area <= MAX_AREA && self.width <= MAX_SIDE && self.height <= MAX_SIDE {

@@ -258,6 +258,10 @@ pub struct RunArgs {
     /// Width of the GIFs G records in the window.
     #[arg(long, value_name = "PX", default_value_t = 640)]
     pub record_width: u32,
+    /// When the window closes, print on stdout the rate it kept over the whole run (frames,
+    /// seconds, fps, ms in `u`) and the dweet's last status: the real window rate, as a bench.
+    #[arg(long)]
+    pub report: bool,
     /// Settings for the dweet.
     #[command(flatten)]
     pub dweet: DweetFlags,
@@ -275,6 +279,7 @@ impl RunArgs {
             paused: false,
             watch: false,
             record_width: 640,
+            report: false,
             dweet: DweetFlags::default(),
             js: JsFlags::default(),
         }

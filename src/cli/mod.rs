@@ -168,7 +168,7 @@ fn run_window(a: RunArgs) -> Result<ExitCode> {
         screenshot_dir: std::env::current_dir()
             .context("finding the working directory for screenshots")?,
     };
-    let mut shower = show::Shower::new("");
+    let mut shower = show::Shower::new("").with_report(a.report);
     let on_event = move |e| shower.show(e);
     let dweet = match js::build(&a.js)? {
         Some((name, dweet)) => {

@@ -15,6 +15,7 @@ pub struct Shower {
     what: String,
     bar: Option<Progress>,
     stdout_error: Option<std::io::Error>,
+    report: bool,
 }
 
 impl Shower {
@@ -24,6 +25,21 @@ impl Shower {
             what: what.into(),
             bar: None,
             stdout_error: None,
+            report: false,
+        }
+    }
+
+    /// Also prints [`Event::Finished`] on stdout (`dweet run --report`).
+    pub fn with_report(mut self, report: bool) -> Self {
+        self.report = report;
+        self
+    }
+
+    fn say(&mut self, line: &str) {
+        if self.stdout_error.is_none() {
+            if let Err(err) = writeln!(std::io::stdout().lock(), "{line}") {
+                self.stdout_error = Some(err);
+            }
         }
     }
 
@@ -37,10 +53,25 @@ impl Shower {
                     .set(*done);
             }
             Event::Written(p) | Event::Screenshot(p) | Event::Recorded(p) => {
-                if self.stdout_error.is_none() {
-                    if let Err(err) = writeln!(std::io::stdout().lock(), "{}", p.display()) {
-                        self.stdout_error = Some(err);
-                    }
+                self.say(&p.display().to_string());
+            }
+            Event::Finished {
+                name,
+                frames,
+                seconds,
+                u_ms,
+                status,
+            } => {
+                if self.report {
+                    let fps = e.fps().unwrap_or(0.0);
+                    let status = status
+                        .as_deref()
+                        .map(|s| format!("; {s}"))
+                        .unwrap_or_default();
+                    self.say(&format!(
+                        "{name}: {frames} frames shown in {seconds:.2} s: {fps:.1} fps, \
+                         {u_ms:.2} ms in u a frame{status}"
+                    ));
                 }
             }
             _ => {

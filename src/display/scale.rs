@@ -103,10 +103,19 @@ pub(super) fn scale_over(
     let (lo, hi) = ys
         .iter()
         .fold((u32::MAX, 0), |(a, b), t| (a.min(t.i0), b.max(t.i1)));
-    let tex: Vec<[f32; 4]> = src.pixels()[(lo * sw) as usize..((hi + 1) * sw) as usize]
-        .iter()
-        .map(|p| [p.red(), p.green(), p.blue(), p.alpha()].map(|c| c as f32 * FACTOR))
-        .collect();
+    // Runs shorter than four pixels on average (a canvas shown smaller, or scaled by less
+    // than 4) leave the run loop nothing to share: the rows then go four pixels at a time,
+    // each with its own taps, reading the canvas bytes straight (no f32 copy of a big canvas).
+    let gather = runs.len() * 4 > w as usize;
+    let tex: Vec<[f32; 4]> = if gather {
+        Vec::new()
+    } else {
+        src.pixels()[(lo * sw) as usize..((hi + 1) * sw) as usize]
+            .iter()
+            .map(|p| [p.red(), p.green(), p.blue(), p.alpha()].map(|c| c as f32 * FACTOR))
+            .collect()
+    };
+    let bytes = src.data();
     let d = [bg.red(), bg.green(), bg.blue(), bg.alpha()].map(|c| c as f32 * FACTOR);
     let ident: [u8; 256] = std::array::from_fn(|i| i as u8);
     let lut = lut.unwrap_or(&ident);
@@ -120,6 +129,14 @@ pub(super) fn scale_over(
     out.par_chunks_mut(4 * w as usize)
         .zip(ys.par_iter())
         .for_each(|(row, ty)| {
+            if gather {
+                let line = |i: u32| &bytes[4 * (i * sw) as usize..][..4 * sw as usize];
+                let rows = (line(ty.i0), line(ty.i1));
+                if !gather_row(row, rows, &cols, &wx0, &wx1, (ty.w0, ty.w1), d, post) {
+                    gather_row_scalar(row, rows, &cols, &wx0, &wx1, (ty.w0, ty.w1), d, post);
+                }
+                return;
+            }
             let r0 = &tex[((ty.i0 - lo) * sw) as usize..][..sw as usize];
             let r1 = &tex[((ty.i1 - lo) * sw) as usize..][..sw as usize];
             for &(start, end) in &runs {
@@ -269,6 +286,140 @@ fn run(
             _mm_storeu_si128(row.as_mut_ptr().add(4 * g) as *mut __m128i, px);
             k = g + 4;
         }
+    }
+}
+
+/// [`gather_row`]'s pixels one at a time, through [`blend_px`]: where the SSE form does not
+/// apply (a row under four pixels, another architecture).
+#[allow(clippy::too_many_arguments)]
+fn gather_row_scalar(
+    row: &mut [u8],
+    (r0, r1): (&[u8], &[u8]),
+    cols: &[Tap],
+    wx0: &[f32],
+    wx1: &[f32],
+    (wy0, wy1): (f32, f32),
+    d: [f32; 4],
+    post: Post,
+) {
+    let texel = |r: &[u8], i: u32| -> [f32; 4] {
+        std::array::from_fn(|k| r[4 * i as usize + k] as f32 * FACTOR)
+    };
+    for (k, t) in cols.iter().enumerate() {
+        let c = [
+            texel(r0, t.i0),
+            texel(r0, t.i1),
+            texel(r1, t.i0),
+            texel(r1, t.i1),
+        ];
+        let w = [wx0[k] * wy0, wx1[k] * wy0, wx0[k] * wy1, wx1[k] * wy1];
+        let p = post.apply(u32::from_le_bytes(blend_px(c, w, d)));
+        row[4 * k..][..4].copy_from_slice(&p.to_le_bytes());
+    }
+}
+
+/// A whole output row, four pixels at a time in SSE, each lane with its own column taps: the
+/// four texels of each pixel are loaded and transposed to one register per channel, then each
+/// lane does [`blend_px`]'s operations, as [`run`] does. The row's last group overlaps the
+/// one before it. Returns false (nothing written) where it does not apply: a table filter, a
+/// row under four pixels, or another architecture.
+#[allow(clippy::too_many_arguments)]
+fn gather_row(
+    row: &mut [u8],
+    (r0, r1): (&[u8], &[u8]),
+    cols: &[Tap],
+    wx0: &[f32],
+    wx1: &[f32],
+    (wy0, wy1): (f32, f32),
+    d: [f32; 4],
+    post: Post,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let Post::Xor(mask) = post else {
+            return false;
+        };
+        let n = cols.len();
+        if n < 4 || wx0.len() < n || wx1.len() < n || row.len() < 4 * n {
+            return false;
+        }
+        let sw = r0.len().min(r1.len()) / 4;
+        if cols
+            .iter()
+            .any(|t| t.i0 as usize >= sw || t.i1 as usize >= sw)
+        {
+            return false;
+        }
+        // SAFETY: SSE2 is part of x86-64. Every texel index was checked against both rows
+        // above; the weight loads read g..g+4 <= n and the stores write 4g..4g+16 <= 4n.
+        unsafe {
+            let zero = _mm_setzero_ps();
+            let one = _mm_set1_ps(1.0);
+            let k255 = _mm_set1_ps(255.0);
+            let (y0, y1) = (_mm_set1_ps(wy0), _mm_set1_ps(wy1));
+            let db = d.map(|v| _mm_set1_ps(v));
+            let xor = _mm_set1_epi32(mask as i32);
+            // A texel as tiny-skia's `load_8888` makes it: each byte as f32, times 1/255.
+            let (zi, factor) = (_mm_setzero_si128(), _mm_set1_ps(FACTOR));
+            let texel = |r: &[u8], i: u32| {
+                let p = (r.as_ptr().add(4 * i as usize) as *const i32).read_unaligned();
+                let v = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(p), zi), zi);
+                _mm_mul_ps(_mm_cvtepi32_ps(v), factor)
+            };
+            let mut k = 0;
+            while k < n {
+                let g = k.min(n - 4);
+                let t = [cols[g], cols[g + 1], cols[g + 2], cols[g + 3]];
+                // Tap j of lane l, as [r, g, b, a]; transposed to cb[j][channel] over lanes.
+                let tap = |j: usize| {
+                    let [mut a, mut b, mut c, mut e] = t.map(|t| match j {
+                        0 => texel(r0, t.i0),
+                        1 => texel(r0, t.i1),
+                        2 => texel(r1, t.i0),
+                        _ => texel(r1, t.i1),
+                    });
+                    _MM_TRANSPOSE4_PS(&mut a, &mut b, &mut c, &mut e);
+                    [a, b, c, e]
+                };
+                let cb = [tap(0), tap(1), tap(2), tap(3)];
+                let x0 = _mm_loadu_ps(wx0.as_ptr().add(g));
+                let x1 = _mm_loadu_ps(wx1.as_ptr().add(g));
+                let w = [
+                    _mm_mul_ps(x0, y0),
+                    _mm_mul_ps(x1, y0),
+                    _mm_mul_ps(x0, y1),
+                    _mm_mul_ps(x1, y1),
+                ];
+                let chan = |ch: usize| {
+                    let mut v = _mm_add_ps(_mm_mul_ps(w[0], cb[0][ch]), zero);
+                    for j in 1..4 {
+                        v = _mm_add_ps(_mm_mul_ps(w[j], cb[j][ch]), v);
+                    }
+                    v
+                };
+                let a = chan(3);
+                let ia = _mm_sub_ps(one, a);
+                let out = |ch: usize, v: __m128| {
+                    let o = _mm_add_ps(_mm_mul_ps(db[ch], ia), v);
+                    _mm_cvtps_epi32(_mm_mul_ps(_mm_min_ps(_mm_max_ps(o, zero), one), k255))
+                };
+                let (r, gr, b, a) = (out(0, chan(0)), out(1, chan(1)), out(2, chan(2)), out(3, a));
+                let px = _mm_or_si128(
+                    _mm_or_si128(r, _mm_slli_epi32(gr, 8)),
+                    _mm_or_si128(_mm_slli_epi32(b, 16), _mm_slli_epi32(a, 24)),
+                );
+                let px = _mm_xor_si128(px, xor);
+                _mm_storeu_si128(row.as_mut_ptr().add(4 * g) as *mut __m128i, px);
+                k = g + 4;
+            }
+        }
+        true
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (row, r0, r1, cols, wx0, wx1, wy0, wy1, d, post);
+        false
     }
 }
 

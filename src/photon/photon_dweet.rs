@@ -25,7 +25,7 @@ use super::models::{
 };
 use super::scene::{solid_js, solid_js_fast, Scene, Vec3};
 use super::tone::{self, AlphaTable};
-use super::visible::{VisibleMap, NO_SLOT};
+use super::visible::VisibleMap;
 use super::{error, si};
 use crate::canvas::Context;
 use crate::program::Dweet;
@@ -55,6 +55,8 @@ pub struct PhotonDweet {
     pool: rayon::ThreadPool,
     heights: Vec<f64>,
     half: error::HalfSplit,
+    /// The pixel pass's alpha of every visible slot, kept from frame to frame.
+    scratch: std::sync::Mutex<Vec<u8>>,
 }
 
 impl PhotonDweet {
@@ -118,6 +120,7 @@ impl PhotonDweet {
             pool,
             heights: Vec::new(),
             half,
+            scratch: std::sync::Mutex::new(Vec::new()),
         })
     }
 
@@ -368,7 +371,10 @@ impl PhotonDweet {
     }
 
     /// Writes every pixel from the map with the tone curve, rows in parallel: the alpha of
-    /// `tone.value(count)` through an [`AlphaTable`], black ink on the cleared canvas.
+    /// `tone.value(count)` through an [`AlphaTable`], black ink on the cleared canvas. With a
+    /// visible map, each slot's alpha is worked out first, in slot order, into a byte a slot
+    /// (`scratch`), so the pixels gather bytes, not counts: a quarter of the memory, which at
+    /// scale 15 fits the core's cache where the counts do not.
     fn draw(&self, x: &mut Context) {
         let w = self.table.width as usize;
         let rows = self.table.rows as usize;
@@ -378,17 +384,37 @@ impl PhotonDweet {
         let px = &mut px[..n];
         let vm = self.map.as_visible();
         let chunk = w * 8;
-        let ink = |p: &mut tiny_skia::PremultipliedColorU8, count: u32| {
-            let a = alpha.alpha(count);
-            *p = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a).unwrap_or(*p);
+        // Black ink: the premultiplied pixel (0, 0, 0, a), one look-up for most counts.
+        let lut = alpha.lut(tone::LUT_LEN);
+        let alpha_of = |count: u32| match lut.get(count as usize) {
+            Some(&a) => a,
+            None => alpha.alpha(count),
         };
+        let clear = tiny_skia::PremultipliedColorU8::TRANSPARENT;
+        let shades: [tiny_skia::PremultipliedColorU8; 256] = std::array::from_fn(|a| {
+            tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a as u8).unwrap_or(clear)
+        });
         self.pool.install(|| match vm {
             Some(vm) => {
                 let (slots, counts) = (vm.pixel_slots(), vm.slot_counts());
+                let mut scratch = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
+                scratch.resize(counts.len(), 0);
+                scratch
+                    .par_chunks_mut(1 << 16)
+                    .zip(counts.par_chunks(1 << 16))
+                    .for_each(|(a, c)| {
+                        for (a, &c) in a.iter_mut().zip(c) {
+                            *a = alpha_of(c);
+                        }
+                    });
+                let slot_alpha = &scratch[..];
+                let empty = shades[alpha_of(0) as usize];
                 px.par_chunks_mut(chunk).enumerate().for_each(|(k, part)| {
                     for (p, &s) in part.iter_mut().zip(&slots[k * chunk..]) {
-                        let c = if s == NO_SLOT { 0 } else { counts[s as usize] };
-                        ink(p, c);
+                        *p = match slot_alpha.get(s as usize) {
+                            Some(&a) => shades[a as usize],
+                            None => empty, // NO_SLOT: a pixel that sees no surface
+                        };
                     }
                 });
             }
@@ -396,7 +422,7 @@ impl PhotonDweet {
                 let map = self.map.as_ref();
                 px.par_chunks_mut(chunk).enumerate().for_each(|(k, part)| {
                     for (p, cell) in part.iter_mut().zip(&self.table.cells[k * chunk..]) {
-                        ink(p, cell.map_or(0, |c| map.get(c)));
+                        *p = shades[alpha_of(cell.map_or(0, |c| map.get(c))) as usize];
                     }
                 });
             }

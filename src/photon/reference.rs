@@ -37,8 +37,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 /// The file format's version: part of the key, so a change rebuilds every reference. Also bumped
-/// when a model's counts change (2: the `fast` model solves its flights in f64).
-pub const FORMAT_VERSION: u32 = 2;
+/// when a model's counts change (2: the `fast` model solves its flights in f64; 3: the
+/// faithful model is named `replay`, and `chains` and the visible-cell map arrive).
+pub const FORMAT_VERSION: u32 = 3;
 /// The seeds of the two halves (runs use seed 0 unless told otherwise).
 pub const HALF_SEEDS: [u64; 2] = [0x5EED_0001, 0x5EED_0002];
 /// The `t` offsets, in seconds, of the two halves (for models whose randomness depends on `t`).

@@ -122,6 +122,9 @@ pub fn ink(px: &mut tiny_skia::PremultipliedColorU8, v: f64) {
     *px = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a).unwrap_or(*px);
 }
 
+/// The longest [`AlphaTable::lut`]: counts up to 2^16 (64 KiB, in a core's L2 cache).
+pub const LUT_LEN: usize = 1 << 16;
+
 /// The alpha [`ink`] writes for each count, for one frame's tone, photons and scale: the
 /// counts at which each alpha level starts, found once per frame by bisection on
 /// [`Tone::value`] itself, so a pixel's alpha is a table look-up that gives exactly
@@ -166,6 +169,24 @@ impl AlphaTable {
             factor,
             inv_gamma: 1.0 / tone.gamma,
         }
+    }
+
+    /// The alpha of every count below [`LUT_LEN`] (or below `len`, if smaller), straight from
+    /// the table's starts, so that the pixel pass is one look-up a pixel: `lut[c] ==
+    /// self.alpha(c)` (tested). Counts past it take [`alpha`](Self::alpha).
+    pub fn lut(&self, len: usize) -> Vec<u8> {
+        let len = len.min(LUT_LEN);
+        let mut t = vec![0u8; len];
+        // `starts` rises with `a`, from 0 to u64::MAX: each count lies in one [starts[a],
+        // starts[a + 1]).
+        for a in 0..256 {
+            let s = self.starts[a].min(len as u64) as usize;
+            let e = self.starts[a + 1].min(len as u64) as usize;
+            if s < e {
+                t[s..e].fill(a as u8);
+            }
+        }
+        t
     }
 
     /// The alpha of a cell with `count` photons: a guess from the curve in f32, corrected
@@ -237,6 +258,13 @@ mod tests {
                 let want = alpha_of(tone.value(c, photons, scale));
                 assert_eq!(t.alpha(c), want, "{tone:?} {photons} {scale} count {c}");
             }
+            // The look-up table is the same alphas, for every count it holds.
+            let lut = t.lut(usize::MAX);
+            assert_eq!(lut.len(), LUT_LEN);
+            for (c, &a) in lut.iter().enumerate() {
+                assert_eq!(a, t.alpha(c as u32), "{tone:?} {photons} {scale} lut {c}");
+            }
+            assert_eq!(t.lut(10), lut[..10]);
         }
     }
 

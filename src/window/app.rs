@@ -347,6 +347,7 @@ impl ApplicationHandler for App {
             for e in self.session.take_events() {
                 (self.sink.0)(e);
             }
+            (self.sink.0)(self.session.finished());
             return event_loop.exit();
         }
         for e in self.session.take_events() {

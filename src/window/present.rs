@@ -145,15 +145,32 @@ fn draw_unscaled(
     let bg = x.style().background.unwrap_or(crate::color::Color::WHITE);
     let over_white = |c: u8| div255(c as u32 * bg.a as u32) + 255 - bg.a as u32;
     let back = [over_white(bg.r), over_white(bg.g), over_white(bg.b)];
-    for (j, row) in src.data().chunks_exact(cw * 4).take(rows).enumerate() {
-        let out = &mut buf[(oy + j) * stride + ox..][..cw];
-        for (d, p) in out.iter_mut().zip(row.chunks_exact(4)) {
-            // Premultiplied over the opaque background: c + back * (255 - alpha) / 255.
-            let k = 255 - p[3] as u32;
-            let c = |i: usize| lut[(p[i] as u32 + div255(back[i] * k)).min(255) as usize] as u32;
-            *d = (c(0) << 16) | (c(1) << 8) | c(2);
-        }
-    }
+    // A black pixel of alpha `a` shows as `black[a]`: the same sums with the colour at 0.
+    let black: [u32; 256] = std::array::from_fn(|a| {
+        let k = 255 - a as u32;
+        let c = |i: usize| lut[div255(back[i] * k).min(255) as usize] as u32;
+        (c(0) << 16) | (c(1) << 8) | c(2)
+    });
+    // Rows in parallel on the global pool: each shown pixel depends on its canvas pixel alone.
+    use rayon::prelude::*;
+    buf[oy * stride..]
+        .par_chunks_mut(stride)
+        .zip(src.data().par_chunks_exact(cw * 4))
+        .take(rows)
+        .for_each(|(line, row)| {
+            let out = &mut line[ox..][..cw];
+            for (d, p) in out.iter_mut().zip(row.chunks_exact(4)) {
+                if p[0] | p[1] | p[2] == 0 {
+                    *d = black[p[3] as usize]; // the photon dweet's black ink
+                    continue;
+                }
+                // Premultiplied over the opaque background: c + back * (255 - alpha) / 255.
+                let k = 255 - p[3] as u32;
+                let c =
+                    |i: usize| lut[(p[i] as u32 + div255(back[i] * k)).min(255) as usize] as u32;
+                *d = (c(0) << 16) | (c(1) << 8) | c(2);
+            }
+        });
 }
 
 #[cfg(test)]

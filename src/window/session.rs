@@ -402,6 +402,17 @@ impl Session {
         }
     }
 
+    /// What the run measured, as the event the window sends when it closes.
+    pub fn finished(&self) -> Event {
+        Event::Finished {
+            name: self.name.clone(),
+            frames: self.rate.frames,
+            seconds: self.rate.seconds,
+            u_ms: self.rate.u_ms(),
+            status: self.runner.status(),
+        }
+    }
+
     /// True once Esc/Q was pressed or the `--frames` limit was reached.
     pub fn should_quit(&self) -> bool {
         self.quit || self.reached_frame_limit()
