@@ -448,6 +448,14 @@ impl Live {
     }
 
     /// Waits for the process to end; its status and stderr.
+    /// Waits for a clean exit and returns every line the child printed on stdout.
+    fn lines_until_exit(mut self, secs: u64) -> Vec<String> {
+        let lines = std::mem::replace(&mut self.lines, channel().1);
+        let (status, err) = self.exit(secs);
+        assert!(status.success(), "{status}: {err}");
+        lines.try_iter().collect()
+    }
+
     fn exit(mut self, secs: u64) -> (ExitStatus, String) {
         let status = wait_for(secs, "dweet to exit", || self.child.0.try_wait().unwrap());
         let err = self
@@ -876,17 +884,17 @@ fn fps_readings(live: &Live, secs: u64) -> Vec<f64> {
 /// project's loaded 2-core machine. 45 leaves room for CI's load and fails the overrun.
 const PHOTON_FPS_FLOOR: f64 = 45.0;
 
-/// Issue 11's live target, not met yet: measured 14-27 fps at `--model fast --scale 4` on the
-/// loaded 2-core machine (floor 45). Run it with `cargo test --test window -- --ignored`.
+/// Issue 11: the photon window keeps the site's pace (a floor a slow present or a live budget
+/// that overruns the frame fails), its title shows the photon rate and an error estimate that
+/// falls, and `--report` prints the rate the whole run kept.
 #[test]
-#[ignore = "issue 11's frame-rate target is not met yet (14-27 fps measured, floor 45)"]
 fn the_photon_window_keeps_the_sites_pace_and_converges() {
     let _one_at_a_time = one_window_at_a_time();
     let Some(x) = x_server() else { return };
     let dir = TempDir::new("photon-pace");
     for args in [
-        &["run", "photon", "--model", "fast", "--scale", "4"][..],
-        &["run", "photon"][..], // the default: chains at the window's scale
+        &["run", "photon", "--model", "fast", "--scale", "4", "--report"][..],
+        &["run", "photon", "--report"][..], // the default: chains at the window's scale
     ] {
         let live = Live::start_titled(&x, &dir.0, args, "^dweet photon");
         std::thread::sleep(Duration::from_secs(2)); // the first meter periods and scale change
@@ -919,7 +927,22 @@ fn the_photon_window_keeps_the_sites_pace_and_converges() {
             "{args:?}: the error estimate went from {first}% to {later}%"
         );
         live.keys(&["Escape"]);
-        let (status, err) = live.exit(30);
-        assert!(status.success(), "{args:?}: {status}: {err}");
+        let lines = live.lines_until_exit(30);
+        // `--report`: "photon: N frames shown in S s: F fps, U ms in u a frame; STATUS".
+        let report = lines
+            .iter()
+            .find(|l| l.starts_with("photon: ") && l.contains(" frames shown in "))
+            .unwrap_or_else(|| panic!("{args:?}: no --report line in {lines:?}"));
+        let fps: f64 = report
+            .split(" fps")
+            .next()
+            .and_then(|s| s.rsplit(' ').next())
+            .and_then(|f| f.parse().ok())
+            .unwrap_or_else(|| panic!("no fps in {report}"));
+        assert!(
+            fps >= PHOTON_FPS_FLOOR && fps <= 61.0,
+            "{args:?}: the run kept {fps} fps (floor {PHOTON_FPS_FLOOR}): {report}"
+        );
+        assert!(report.contains("photons, "), "{report}");
     }
 }
