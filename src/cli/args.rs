@@ -67,9 +67,12 @@ pub enum Command {
     ///
     /// Example: dweet converge photon --seconds 10 --model ideal --plot converge.png
     Converge(crate::cli::converge::ConvergeArgs),
-    /// Measure the photon dweet's speed: march steps and photons per second, display ms.
+    /// Measure a dweet's speed: the photon dweet's march steps and photons per second, or a
+    /// dweet's JavaScript (--js/--code): ms per frame, u calls per second, and the split into
+    /// interpreter, bindings and raster.
     ///
-    /// Example: dweet bench photon --model fast --threads 2 --seconds 3 --json
+    /// Examples: dweet bench photon --model fast --threads 2 --seconds 3 --json;
+    /// dweet bench --code 'for(i=0;i<1e4;i++)x.fillRect(i%1920,i/9,3,3)' --frames 120
     Bench(crate::cli::bench::BenchArgs),
     /// Run every dweet of a corpus headless and classify it: clean, throws, or missing API.
     ///

@@ -1,5 +1,7 @@
-//! `dweet bench photon`: the photon dweet's speed on this machine (see [`dweet::photon::bench`]).
-//! Prints a short table, or `--json` with every figure and sample.
+//! `dweet bench photon`: the photon dweet's speed on this machine (see [`dweet::photon::bench`]);
+//! `dweet bench --js FILE | --code CODE`: a dweet's JavaScript, headless (see
+//! [`dweet::js::bench`](../../dweet/js/bench/index.html)). Prints a short table, or `--json`
+//! with every figure.
 
 use anyhow::{bail, Result};
 use clap::Args as ClapArgs;
@@ -10,11 +12,13 @@ use std::process::ExitCode;
 /// `dweet bench`.
 #[derive(Debug, Clone, ClapArgs)]
 pub struct BenchArgs {
-    /// What to measure: only `photon` so far.
-    pub name: String,
-    /// Seconds of tracing, over all repeats.
-    #[arg(long, value_name = "S", default_value_t = 3.0)]
-    pub seconds: f64,
+    /// What to measure: `photon`, or nothing with --js/--code.
+    #[arg(required_unless_present_any = ["js", "code"], conflicts_with_all = ["js", "code"])]
+    pub name: Option<String>,
+    /// Seconds of tracing, over all repeats (photon; default 3); with --js/--code, the most
+    /// seconds each pass runs (default 3).
+    #[arg(long, value_name = "S")]
+    pub seconds: Option<f64>,
     /// Photon model.
     #[arg(long, value_name = "MODEL", value_enum, default_value = "fast")]
     pub model: crate::cli::model_arg::ModelArg,
@@ -27,32 +31,40 @@ pub struct BenchArgs {
     /// Repeats of each measurement; the figures are medians.
     #[arg(long, value_name = "N", default_value_t = 5)]
     pub repeats: u32,
-    /// Headless frames (u(t) calls from frame 0) timed for frame_ms.
-    #[arg(long, value_name = "N", default_value_t = 30)]
-    pub frames: u32,
+    /// Headless frames (u(t) calls from frame 0) timed (photon: for frame_ms, default 30;
+    /// --js/--code: the most frames each pass runs, default 600).
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// A dweet's JavaScript to measure instead of the photon dweet.
+    #[command(flatten)]
+    pub js: crate::cli::args::JsFlags,
 }
 
 impl BenchArgs {
     /// The measurement's settings, checked.
     pub fn config(&self) -> Result<BenchConfig> {
-        if self.name != "photon" {
+        if self.name.as_deref() != Some("photon") {
             bail!(
-                "dweet bench measures the photon dweet only: `dweet bench photon`, not {:?}",
-                self.name
+                "dweet bench measures the photon dweet (`dweet bench photon`) or JavaScript \
+                 (`dweet bench --js FILE` or `--code CODE`), not {:?}",
+                self.name.as_deref().unwrap_or("")
             );
+        }
+        if !(self.seconds.unwrap_or(3.0) > 0.0) {
+            bail!("--seconds must be more than 0");
         }
         // The scale checked as the dweet checks it, with its whole message.
         dweet::photon::Config::from_settings(&dweet::Settings::new().with("scale", self.scale))?;
         Ok(BenchConfig {
             model: self.model.0,
-            seconds: self.seconds,
+            seconds: self.seconds.unwrap_or(3.0),
             threads: self.threads,
             scale: self.scale,
             repeats: self.repeats,
-            frames: self.frames,
+            frames: self.frames.unwrap_or(30),
             scalar: crate::cli::args::fast_scalar_from_env(),
         })
     }
@@ -60,6 +72,9 @@ impl BenchArgs {
 
 /// Runs `dweet bench`.
 pub fn run(a: BenchArgs) -> Result<ExitCode> {
+    if a.js.given() {
+        return crate::cli::bench_js::run(&a);
+    }
     let cfg = a.config()?;
     let r = with_progress(cfg.seconds, || bench::run(&cfg))?;
     let mut out = std::io::stdout().lock();

@@ -6,6 +6,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod bench_js;
 pub mod brdf;
 pub mod converge;
 pub mod corpus;

@@ -20,6 +20,8 @@ pub struct Host {
     pub missing: BTreeMap<String, u64>,
     /// Set by a missing-API record during the current call.
     pub missing_now: bool,
+    /// The profiling counters the natives update ([`super::profile`]).
+    pub probe: Rc<super::profile::Probe>,
 }
 
 /// The shared handle.
@@ -32,6 +34,7 @@ impl Host {
             x: Context::with_size(0, 0),
             missing: BTreeMap::new(),
             missing_now: false,
+            probe: Rc::default(),
         }))
     }
 

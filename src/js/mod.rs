@@ -35,11 +35,13 @@
 //!
 //! Nothing a dweet does can panic the host: every failure is a [`JsError`].
 
+pub mod bench;
 pub mod corpus;
 mod engine;
 mod error;
 mod host;
 pub(crate) mod native;
+pub mod profile;
 
 pub use crate::runner::TIMED_OUT;
 pub use engine::PRELUDE_JS;
@@ -137,6 +139,18 @@ impl JsDweet {
     /// draw stopped at the deadline. `None` when nothing was.
     pub fn last_refusal(&self) -> Option<&Refusal> {
         self.last_refusal.as_ref()
+    }
+
+    /// Turns profiling on or off: while on, each call into the canvas and `Math` natives is
+    /// counted and its time inside the canvas method added up ([`profile`]). The pixels do not
+    /// depend on it.
+    pub fn set_profiling(&mut self, on: bool) {
+        self.host.borrow().probe.set_on(on);
+    }
+
+    /// What profiling counted since the last take (zero when it was off), and resets it.
+    pub fn take_profile(&mut self) -> profile::CallProfile {
+        self.host.borrow().probe.take()
     }
 
     /// The last frame's error; `None` after a clean frame.

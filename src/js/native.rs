@@ -4,6 +4,7 @@
 //! call of the [`Context`](crate::Context) method of the same name.
 
 use super::host::HostRef;
+use super::profile::CallClass;
 use crate::canvas::{FillRule, ImageData, LineCap, LineJoin, Path2D};
 use crate::color::Color;
 use rquickjs::function::Rest;
@@ -16,15 +17,25 @@ pub fn table<'js>(
     math: crate::jsmath::MathProfile,
 ) -> Result<Object<'js>> {
     let n = Object::new(ctx.clone())?;
+    let probe = host.borrow().probe.clone();
+    // Each native: the canvas borrowed for the call, and, when profiling, the call counted and
+    // its time inside the canvas method added up (super::profile).
     macro_rules! f {
         ($name:literal, |$x:ident $(, $a:ident : $t:ty)*| $body:expr) => {{
             let h = host.clone();
+            let p = probe.clone();
+            let class = CallClass::of($name);
             n.set(
                 $name,
                 Function::new(ctx.clone(), move |$($a: $t),*| {
-                    let mut guard = h.borrow_mut();
-                    let $x = &mut guard.x;
-                    $body
+                    let started = p.start();
+                    let r = {
+                        let mut guard = h.borrow_mut();
+                        let $x = &mut guard.x;
+                        $body
+                    };
+                    p.end(class, started);
+                    r
                 })?,
             )?;
         }};
@@ -204,20 +215,39 @@ pub fn table<'js>(
     // browser's bits, not the C library's. Arguments arrive as numbers (driver.js applies `+`).
     for name in crate::jsmath::UNARY {
         if let Some(f) = math.unary(name) {
-            n.set(name, Function::new(ctx.clone(), move |v: f64| f(v))?)?;
+            let p = probe.clone();
+            n.set(
+                name,
+                Function::new(ctx.clone(), move |v: f64| {
+                    p.count_if_on(CallClass::Math);
+                    f(v)
+                })?,
+            )?;
         }
     }
+    let p = probe.clone();
     n.set(
         "pow",
-        Function::new(ctx.clone(), move |a: f64, b: f64| math.pow(a, b))?,
+        Function::new(ctx.clone(), move |a: f64, b: f64| {
+            p.count_if_on(CallClass::Math);
+            math.pow(a, b)
+        })?,
     )?;
+    let p = probe.clone();
     n.set(
         "atan2",
-        Function::new(ctx.clone(), move |a: f64, b: f64| math.atan2(a, b))?,
+        Function::new(ctx.clone(), move |a: f64, b: f64| {
+            p.count_if_on(CallClass::Math);
+            math.atan2(a, b)
+        })?,
     )?;
+    let p = probe.clone();
     n.set(
         "hypot",
-        Function::new(ctx.clone(), move |v: Vec<f64>| math.hypot(&v))?,
+        Function::new(ctx.clone(), move |v: Vec<f64>| {
+            p.count_if_on(CallClass::Math);
+            math.hypot(&v)
+        })?,
     )?;
     f!("width", |x| x.canvas_width() as f64);
     f!("height", |x| x.canvas_height() as f64);
@@ -247,28 +277,33 @@ pub fn table<'js>(
         // The ImageData's buffer is allocated by the dweet's JavaScript (context.js), so that
         // it counts against the memory budget; this fills it.
         let h = host.clone();
+        let p = probe.clone();
         n.set(
             "getImageData",
             Function::new(
                 ctx.clone(),
                 move |data: TypedArray<'js, U8Clamped>, sx: f64, sy: f64, sw: f64, sh: f64| {
+                    let started = p.start();
                     if let Some(raw) = data.as_raw() {
                         // SAFETY: the buffer is live (we hold `data`) and no JavaScript runs
                         // while the slice exists.
                         let out = unsafe { &mut *raw.as_ptr() };
                         h.borrow().x.get_image_data_into(sx, sy, sw, sh, out);
                     }
+                    p.end(CallClass::Method, started);
                 },
             )?,
         )?;
     }
     {
         let h = host.clone();
+        let p = probe.clone();
         n.set(
             "putImageData",
             Function::new(
                 ctx.clone(),
                 move |data: TypedArray<'js, U8Clamped>, w: f64, hh: f64, dx: f64, dy: f64| {
+                    let started = p.start();
                     let (w, hh) = (w as u32, hh as u32);
                     // SAFETY: the bytes are copied out at once, before any JavaScript runs
                     // again, as `as_bytes` requires; a detached buffer gives `None`.
@@ -281,6 +316,7 @@ pub fn table<'js>(
                         };
                         h.borrow_mut().x.put_image_data(&img, dx, dy);
                     }
+                    p.end(CallClass::Method, started);
                 },
             )?,
         )?;
