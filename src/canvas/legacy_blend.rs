@@ -81,19 +81,34 @@ pub(crate) fn blend_span(row: &mut [u8], src: [u8; 4]) {
     }
 }
 
+/// How many bytes `cov` starts with that equal `v`: eight at a time, since a mask's rows are
+/// mostly long runs of 0 and 255.
+#[inline]
+pub(crate) fn run_of(cov: &[u8], v: u8) -> usize {
+    let pat = u64::from_le_bytes([v; 8]);
+    let mut k = 0;
+    let mut words = cov.chunks_exact(8);
+    for w in &mut words {
+        let diff = u64::from_le_bytes(w.try_into().unwrap_or([0; 8])) ^ pat;
+        if diff != 0 {
+            return k + (diff.trailing_zeros() / 8) as usize;
+        }
+        k += 8;
+    }
+    k + words.remainder().iter().take_while(|&&a| a == v).count()
+}
+
 /// Blends `src` over a run of pixels, pixel `i` with coverage `cov[i]` (a scanline of a mask).
 /// Runs of full coverage go through [`blend_span`].
 pub(crate) fn blend_coverage(row: &mut [u8], src: [u8; 4], cov: &[u8]) {
     let n = cov.len().min(row.len() / 4);
+    let cov = &cov[..n];
     let mut i = 0;
     while i < n {
         match cov[i] {
-            0 => i += 1,
+            0 => i += run_of(&cov[i..], 0),
             255 => {
-                let end = cov[i..n]
-                    .iter()
-                    .position(|&a| a != 255)
-                    .map_or(n, |k| i + k);
+                let end = i + run_of(&cov[i..], 255);
                 blend_span(&mut row[i * 4..end * 4], src);
                 i = end;
             }
@@ -293,6 +308,25 @@ mod tests {
         let mut f = [1u8, 2, 3, 4];
         blend_px(&mut f, [9, 8, 7, 255], 255);
         assert_eq!(f, [9, 8, 7, 255], "opaque at full coverage replaces");
+    }
+
+    #[test]
+    fn run_of_counts_the_leading_run() {
+        let mut seed = 11u32;
+        for len in 0..40 {
+            for _ in 0..50 {
+                let cov: Vec<u8> = (0..len)
+                    .map(|_| {
+                        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                        [0u8, 255, 255, 255, 7][(seed >> 24) as usize % 5]
+                    })
+                    .collect();
+                for v in [0u8, 255] {
+                    let want = cov.iter().take_while(|&&a| a == v).count();
+                    assert_eq!(run_of(&cov, v), want, "{cov:?} {v}");
+                }
+            }
+        }
     }
 
     #[test]

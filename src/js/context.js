@@ -84,12 +84,15 @@
   }
   // fill, clip and isPointInPath take an optional Path2D first (src/js/path2d.js).
   method(P, "fill", function fill(a, b) {
+    // fill() and fill(undefined): what the general path below gives, without its calls.
+    if (a === undefined && b === undefined && this === X) return N.fill("nonzero");
     own(this);
     var ops = H.pathOps(a);
     if (ops) N.fillPath(ops, fillRule(b, "fill"));
     else N.fill(fillRule(a, "fill"));
   });
   method(P, "stroke", function stroke(path) {
+    if (path === undefined && this === X) return N.stroke();
     own(this);
     if (path === undefined) return N.stroke();
     var ops = H.pathOps(path);
@@ -300,6 +303,15 @@
   ["onclick", "onmousemove", "onmousedown", "onmouseup", "onpointermove", "onpointerdown",
     "onpointerup", "ondblclick", "onwheel", "onkeydown", "onkeyup", "ontouchstart", "ontouchmove",
     "ontouchend"].forEach(function (k) { C[k] = null; });
+
+  // The hot methods as native functions (src/js/fast.rs): the same checks, conversions and
+  // errors as the wrappers above, which stay as the reference, without a wrapper's cost.
+  N.setOwner(X);
+  ["arc", "fillRect", "clearRect", "strokeRect", "rect", "moveTo", "lineTo", "translate", "scale",
+    "rotate", "beginPath", "closePath"].forEach(function (k) {
+    var f = N["fast_" + k];
+    if (typeof f === "function") method(P, k, f);
+  });
 
   return { c: C, x: X, CanvasRenderingContext2D: CanvasRenderingContext2D, HTMLCanvasElement: HTMLCanvasElement };
 })

@@ -44,6 +44,8 @@
   G.top = G;
   G.ImageData = H.ImageData;
   G.DOMException = H.DOMException;
+  // For the native methods that throw a DOMException (src/js/fast.rs, DOM_ERROR_KEY).
+  Object.defineProperty(G, "\u0000dweetDomError", { value: H.domError });
   G.CanvasRenderingContext2D = B.CanvasRenderingContext2D;
   G.HTMLCanvasElement = B.HTMLCanvasElement;
   var noop = function () {};

@@ -39,6 +39,7 @@ pub mod bench;
 pub mod corpus;
 mod engine;
 mod error;
+mod fast;
 mod host;
 pub(crate) mod native;
 pub mod profile;

@@ -40,6 +40,8 @@ pub fn table<'js>(
             )?;
         }};
     }
+    // The hot context methods as native functions the prototype holds directly (fast.rs).
+    super::fast::install(ctx, &n, host, &probe)?;
     f!("fillRect", |x, a: f64, b: f64, w: f64, hh: f64| x
         .fill_rect(a, b, w, hh));
     f!("clearRect", |x, a: f64, b: f64, w: f64, hh: f64| x
@@ -132,9 +134,26 @@ pub fn table<'js>(
             x.draw_image_sub(sx, sy, sw, sh, dx, dy, dw, dh)
         }
     );
-    f!("setFillStyle", |x, v: String| x.set_fill_style(v.as_str()));
-    f!("setStrokeStyle", |x, v: String| x
-        .set_stroke_style(v.as_str()));
+    // A style string is parsed once and kept with its colour: dweets assign the same few
+    // strings over and over (`R(...)` and `hsl(...)` in loops). Parsing is pure, so the cached
+    // colour is the one parsing would give.
+    {
+        let cache = std::rc::Rc::new(std::cell::RefCell::new(StyleCache::default()));
+        let c2 = cache.clone();
+        f!(
+            "setFillStyle",
+            |x, v: String| if let Some(c) = cache.borrow_mut().parse(v) {
+                x.set_fill_style(c)
+            }
+        );
+        let cache = c2;
+        f!(
+            "setStrokeStyle",
+            |x, v: String| if let Some(c) = cache.borrow_mut().parse(v) {
+                x.set_stroke_style(c)
+            }
+        );
+    }
     f!("setGlobalAlpha", |x, v: f64| x.set_global_alpha(v));
     f!("setComposite", |x, v: String| x
         .set_global_composite_operation(&v));
@@ -322,6 +341,32 @@ pub fn table<'js>(
         )?;
     }
     Ok(n)
+}
+
+/// The last few style strings and the colours they parse to (`None`: not a colour, ignored).
+#[derive(Debug, Default)]
+struct StyleCache {
+    entries: Vec<(String, Option<Color>)>,
+    next: usize,
+}
+
+impl StyleCache {
+    const SIZE: usize = 8;
+
+    /// The colour of `s`, parsed or remembered.
+    fn parse(&mut self, s: String) -> Option<Color> {
+        if let Some((_, c)) = self.entries.iter().find(|(k, _)| *k == s) {
+            return *c;
+        }
+        let c = crate::color::parse_css_color(&s);
+        if self.entries.len() < Self::SIZE {
+            self.entries.push((s, c));
+        } else {
+            self.entries[self.next] = (s, c);
+            self.next = (self.next + 1) % Self::SIZE;
+        }
+        c
+    }
 }
 
 /// A colour as the canvas serialises a style: `#rrggbb` when opaque, else

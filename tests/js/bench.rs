@@ -127,7 +127,6 @@ fn bad_input_is_a_one_line_error_with_exit_2() {
         &["bench", "--js", "/nonexistent/dweet.js"][..],
         &["bench", "--code", "1", "--seconds", "0"][..],
         &["bench", "--code", "1", "--frames", "0"][..],
-        &["bench", "photon", "--code", "1"][..],
         &["bench", "nothing"][..],
     ] {
         let o = dweet(args);
@@ -136,6 +135,11 @@ fn bad_input_is_a_one_line_error_with_exit_2() {
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(o.stdout.is_empty(), "{args:?}");
     }
+    // Both a name and JavaScript: clap's own usage error, exit 2.
+    let o = dweet(&["bench", "photon", "--code", "1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot be used with"), "{err}");
 }
 
 /// Frames 0..n of `code` with profiling on or off: the pixels, and the profile.

@@ -15,6 +15,7 @@ mod corpus;
 mod corpus_node;
 mod effects;
 mod errors;
+mod fast;
 mod jsmath_node;
 mod paths;
 mod props;

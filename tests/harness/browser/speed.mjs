@@ -16,7 +16,7 @@
 //          [--corpus FILE] [--label TEXT]
 
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, Server, dweetPage, launchChromium } from './browsers.mjs';
 
@@ -159,11 +159,17 @@ function markdown(out) {
   return L.join('\n') + '\n';
 }
 
+/** The corpus file: --corpus, else $DWEET_CORPUS, else shared/ beside the repository, else /work/shared. */
+function corpusPath(explicit) {
+  const tried = [explicit, process.env.DWEET_CORPUS, join(ROOT, '..', 'shared', 'dweets-corpus.json'), '/work/shared/dweets-corpus.json'].filter(Boolean);
+  for (const p of tried) if (existsSync(p)) return p;
+  throw new Error(`dweets-corpus.json not found; tried ${tried.join(', ')} (set DWEET_CORPUS or pass --corpus FILE)`);
+}
+
 async function main() {
   const a = parseArgs(process.argv.slice(2));
-  const { corpusPath, loadCorpus } = await import('../corpus/corpus.mjs');
   const path = corpusPath(a.corpus);
-  const all = loadCorpus(path).dweets;
+  const all = JSON.parse(readFileSync(path, 'utf8')).dweets;
   const ids = a.ids ? new Set(a.ids) : null;
   const chosen = ids ? all.filter((d) => ids.has(d.id)) : all.filter((_, i) => i % a.every === 0);
   mkdirSync(a.out, { recursive: true });
