@@ -53,9 +53,6 @@ impl BenchArgs {
                 self.name.as_deref().unwrap_or("")
             );
         }
-        if !(self.seconds.unwrap_or(3.0) > 0.0) {
-            bail!("--seconds must be more than 0");
-        }
         // The scale checked as the dweet checks it, with its whole message.
         dweet::photon::Config::from_settings(&dweet::Settings::new().with("scale", self.scale))?;
         Ok(BenchConfig {
