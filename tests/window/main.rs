@@ -923,3 +923,6 @@ fn the_photon_window_keeps_the_sites_pace_and_converges() {
         assert!(status.success(), "{args:?}: {status}: {err}");
     }
 }
+
+#[cfg(feature = "js")]
+mod pace;

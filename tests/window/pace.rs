@@ -1,0 +1,57 @@
+//! The window keeps the site's pace for a cheap JavaScript dweet (issue 15): `u` is called about
+//! 60 times a second, never more (no catch-up), and the frame counter in the title follows the
+//! wall clock (no drift).
+
+use super::*;
+
+/// The lowest call rate accepted, in calls per second: the site's pace is 60; the window was
+/// measured at 59-60 on the loaded 2-core machine; a runner that drops every other frame (30)
+/// or paces to the display's slower rate fails.
+const JS_PACE_FLOOR: f64 = 50.0;
+/// The highest: a runner that catches up after a slow frame, or runs unpaced, goes past it.
+const JS_PACE_CEILING: f64 = 62.0;
+
+/// Not met yet: 18-20 calls/s measured under Xvfb (load 3.4-3.6 on the 2-core machine, with
+/// `u` taking 1.7-2.0 ms); `perf` of the window puts about 87% of its time in the display pass
+/// (`display::scale::scale_over` and the per-pixel closure around it), not in JavaScript. Run it
+/// with `cargo test --test window -- --ignored`.
+#[test]
+#[ignore = "issue 15's window pace is not met yet (18-20 calls/s measured, floor 50): the display pass dominates"]
+fn a_cheap_javascript_dweet_runs_at_the_sites_60_calls_a_second() {
+    let _one_at_a_time = one_window_at_a_time();
+    let Some(x) = x_server() else { return };
+    let dir = TempDir::new("js-pace");
+    let code = "c.width|=0;x.fillRect(960+S(t)*400,500,80,80)";
+    let live = Live::start_titled(&x, &dir.0, &["run", "--code", code], "^dweet code");
+    std::thread::sleep(Duration::from_secs(2)); // the first meter period
+    let read = || {
+        let t = live.title();
+        (Instant::now(), title_frame(&t), t)
+    };
+    let (t0, f0, title0) = read();
+    std::thread::sleep(Duration::from_secs(5));
+    let (t1, f1, title1) = read();
+    let (f0, f1) = (
+        f0.unwrap_or_else(|| panic!("no frame in the title: {title0}")),
+        f1.unwrap_or_else(|| panic!("no frame in the title: {title1}")),
+    );
+    let rate = (f1 - f0) as f64 / (t1 - t0).as_secs_f64();
+    eprintln!("{rate:.1} calls/s ({f0} -> {f1}); {title1}");
+    assert!(
+        (JS_PACE_FLOOR..=JS_PACE_CEILING).contains(&rate),
+        "u was called {rate:.1} times a second ({f0} -> {f1} in {:.2} s), not about 60: {title1}",
+        (t1 - t0).as_secs_f64()
+    );
+    let mut fps = fps_readings(&live, 2);
+    assert!(!fps.is_empty(), "no fps in the title: {}", live.title());
+    fps.sort_by(f64::total_cmp);
+    let median = fps[fps.len() / 2];
+    assert!(
+        median >= JS_PACE_FLOOR,
+        "the title shows {median} fps: {}",
+        live.title()
+    );
+    live.keys(&["Escape"]);
+    let (status, err) = live.exit(30);
+    assert!(status.success(), "{status}: {err}");
+}
