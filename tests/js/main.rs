@@ -8,12 +8,14 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod bench;
 mod bindings;
 mod cli;
 mod corpus;
 mod corpus_node;
 mod effects;
 mod errors;
+mod fast;
 mod jsmath_node;
 mod paths;
 mod props;

@@ -946,3 +946,6 @@ fn the_photon_window_keeps_the_sites_pace_and_converges() {
         assert!(report.contains("photons, "), "{report}");
     }
 }
+
+#[cfg(feature = "js")]
+mod pace;
