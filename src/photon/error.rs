@@ -155,8 +155,64 @@ pub fn split_estimate(first: &[u32], m: u64, all: &[u32], n: u64) -> Option<f64>
     Some((noise / clean).sqrt())
 }
 
+/// The most slots [`split_estimate_weighted`] reads: past it, every `stride`-th slot (a named
+/// choice for speed: the relative noise of a quarter of a million slots is the whole image's
+/// to well under 1%, and the scale-15 map has millions, whose full pass cost 6 ms a refresh).
+pub const MAX_ESTIMATE_SLOTS: usize = 1 << 18;
+// (The sample is taken in blocks of 16 slots, so that it reads a part of the memory too.)
+
+/// [`split_estimate`] over slots that stand for `weights[i]` pixels each: the same sums,
+/// each slot's terms counted once per pixel that shows it (the visible map's estimate, read
+/// in slot order without gathering a count per pixel). Past [`MAX_ESTIMATE_SLOTS`], an even
+/// sample of the slots.
+pub fn split_estimate_weighted(
+    first: &[u32],
+    m: u64,
+    all: &[u32],
+    n: u64,
+    weights: &[f64],
+) -> Option<f64> {
+    if m == 0 || m >= n || first.len() != all.len() || weights.len() != all.len() {
+        return None;
+    }
+    let (ka, kb, kf) = (1.0 / m as f64, 1.0 / (n - m) as f64, 1.0 / n as f64);
+    let len = all.len();
+    let stride = len.div_ceil(MAX_ESTIMATE_SLOTS).max(1);
+    // Fixed chunks summed in order: the same sums for any thread count, on the caller's pool.
+    use rayon::prelude::*;
+    const CHUNK: usize = 1 << 16;
+    let parts: Vec<(f64, f64)> = (0..len.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(len));
+            let (mut sd, mut sf) = (0.0f64, 0.0f64);
+            // Blocks of 16 slots (a cache line of counts), every `stride`-th block.
+            let blocks = (lo / 16..hi.div_ceil(16)).filter(|b| b % stride == 0);
+            for i in blocks.flat_map(|b| 16 * b..(16 * b + 16).min(hi)) {
+                let (a, f, w) = (first[i], all[i], weights[i]);
+                let b = f.saturating_sub(a);
+                let d = a as f64 * ka - b as f64 * kb;
+                sd += w * (d * d);
+                let e = f as f64 * kf;
+                sf += w * (e * e);
+            }
+            (sd, sf)
+        })
+        .collect();
+    let (sd, sf) = parts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(c, d)| (a + c, b + d));
+    let (m, n) = (m as f64, n as f64);
+    let noise = sd * m * (n - m) / (n * n);
+    let clean = sf - noise;
+    if !(clean > 0.0) {
+        return None;
+    }
+    Some((noise / clean).sqrt())
+}
+
 /// Growth in photons between two refreshes of [`HalfSplit`]'s cached estimate.
-pub const REFRESH_GROWTH: f64 = 1.02;
+pub const REFRESH_GROWTH: f64 = 1.05;
 
 /// The window title's error estimate: snapshots of the pixel counts taken each time the
 /// photons emitted have doubled, and [`split_estimate`] against the snapshot nearest half the
@@ -167,6 +223,9 @@ pub struct HalfSplit {
     cells: Vec<Cell>,
     /// True when the map is a visible map of the same table ([`HalfSplit::for_visible`]).
     visible: bool,
+    /// With a visible map: how many pixels read each slot. Snapshots are then the slots'
+    /// counts, and each slot's terms count once per pixel that shows it.
+    weights: Vec<f64>,
     snaps: Vec<(u64, Vec<u32>)>,
     cached: Option<f64>,
     cached_at: u64,
@@ -187,16 +246,36 @@ impl HalfSplit {
     /// An estimator for the pixels of `table`, whose map is a
     /// [`crate::photon::visible::VisibleMap`] built from that same table: it reads the counts
     /// through the map's pixel slots ([`visible_counts`]).
-    pub fn for_visible(table: &CameraTable) -> Self {
+    pub fn for_visible(table: &CameraTable, map: &crate::photon::visible::VisibleMap) -> Self {
+        let mut weights = vec![0.0; map.slot_counts().len()];
+        for &s in map.pixel_slots() {
+            if let Some(w) = weights.get_mut(s as usize) {
+                *w += 1.0;
+            }
+        }
         HalfSplit {
             visible: true,
+            weights,
             ..Self::new(table)
+        }
+    }
+
+    /// The counts a snapshot keeps: the slots' (a copy, in order) for a visible map, else
+    /// each surface pixel's. `buf` is an old snapshot to reuse (no fresh pages to fault in).
+    fn now_into(&self, map: &dyn CellMap, mut buf: Vec<u32>) -> Vec<u32> {
+        match (self.visible, map.as_visible()) {
+            (true, Some(v)) => {
+                buf.clear();
+                buf.extend_from_slice(v.slot_counts());
+                buf
+            }
+            _ => counts(&self.cells, map),
         }
     }
 
     fn now(&self, map: &dyn CellMap) -> Vec<u32> {
         match (self.visible, map.as_visible()) {
-            (true, Some(v)) => visible_counts(v),
+            (true, Some(v)) => v.slot_counts().to_vec(),
             _ => counts(&self.cells, map),
         }
     }
@@ -219,10 +298,12 @@ impl HalfSplit {
         }
         let last = self.snaps.last().map_or(0, |s| s.0);
         if emitted >= 2 * last {
-            if self.snaps.len() == Self::KEEP {
-                self.snaps.remove(0);
-            }
-            let now = self.now(map);
+            let old = if self.snaps.len() == Self::KEEP {
+                self.snaps.remove(0).1
+            } else {
+                Vec::new()
+            };
+            let now = self.now_into(map, old);
             self.snaps.push((emitted, now));
         }
     }
@@ -235,7 +316,12 @@ impl HalfSplit {
             .iter()
             .filter(|s| s.0 < emitted)
             .max_by_key(|s| s.0 as u128 * (emitted - s.0) as u128)?;
-        split_estimate(first, *m, &self.now(map), emitted)
+        match (self.visible, map.as_visible()) {
+            (true, Some(v)) => {
+                split_estimate_weighted(first, *m, v.slot_counts(), emitted, &self.weights)
+            }
+            _ => split_estimate(first, *m, &self.now(map), emitted),
+        }
     }
 
     /// The estimate as of the last refresh.
@@ -268,6 +354,22 @@ mod tests {
         assert_eq!(psnr(&[5, 7], 100, &[10, 14], 200, t, 1), f64::INFINITY);
         let p = psnr(&[0, 7], 100, &[10, 14], 200, t, 1);
         assert!(p.is_finite() && p > 0.0 && p < 20.0, "{p}"); // one pixel black against bright
+    }
+
+    #[test]
+    fn weighted_slots_are_their_pixels() {
+        // Slots shown by 1, 3 and 2 pixels: the weighted sums are the expanded pixels' sums.
+        let (first, all, w) = ([3u32, 10, 0], [7u32, 19, 4], [1.0, 3.0, 2.0]);
+        let expand = |v: &[u32]| -> Vec<u32> {
+            v.iter()
+                .zip(w)
+                .flat_map(|(&c, k)| std::iter::repeat_n(c, k as usize))
+                .collect()
+        };
+        let a = split_estimate(&expand(&first), 10, &expand(&all), 21).unwrap();
+        let b = split_estimate_weighted(&first, 10, &all, 21, &w).unwrap();
+        assert!((a - b).abs() <= 1e-12 * a, "{a} {b}");
+        assert_eq!(split_estimate_weighted(&first, 10, &all, 21, &w[..2]), None);
     }
 
     #[test]

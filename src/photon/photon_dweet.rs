@@ -51,7 +51,11 @@ pub struct PhotonDweet {
     budget: Option<Duration>,
     rate: f64,
     trace_rate: f64,
+    /// The part of a live frame that is not tracing (clearing the canvas, the pixel pass,
+    /// the error estimate's refresh), recently: the slowest, decaying.
     draw_time: Duration,
+    /// Time spent tracing in the current live frame.
+    traced: Duration,
     pool: rayon::ThreadPool,
     heights: Vec<f64>,
     half: error::HalfSplit,
@@ -96,8 +100,8 @@ impl PhotonDweet {
         } else {
             (Box::new(VisibleMap::new(&table)), None)
         };
-        let half = if map.as_visible().is_some() {
-            error::HalfSplit::for_visible(&table)
+        let half = if let Some(vm) = map.as_visible() {
+            error::HalfSplit::for_visible(&table, vm)
         } else {
             error::HalfSplit::new(&table)
         };
@@ -117,6 +121,7 @@ impl PhotonDweet {
             rate: 0.0,
             trace_rate: 0.0,
             draw_time: Duration::ZERO,
+            traced: Duration::ZERO,
             pool,
             heights: Vec::new(),
             half,
@@ -434,8 +439,8 @@ impl PhotonDweet {
         std::mem::take(&mut self.notes)
     }
 
-    /// The live frame: photons until the budget, less the last pixel pass, is spent, then the
-    /// pixels.
+    /// The live frame: photons until the budget, less what the rest of the frame took lately
+    /// (see [`Dweet::frame`]), is spent, then the pixels.
     fn frame_live(&mut self, budget: Duration, start: Instant, x: &mut Context) {
         let stop = start + budget.saturating_sub(self.draw_time);
         let mut first = true;
@@ -452,6 +457,7 @@ impl PhotonDweet {
                 BATCH
             };
             self.trace(n);
+            self.traced += now.elapsed();
             let secs = now.elapsed().as_secs_f64();
             if secs > 0.0 {
                 let r = n as f64 / secs;
@@ -466,20 +472,14 @@ impl PhotonDweet {
                 break;
             }
         }
-        let t0 = Instant::now();
         self.draw(x);
-        let d = t0.elapsed();
-        // Follow a slower pass at once, a faster one slowly.
-        self.draw_time = if d > self.draw_time {
-            d
-        } else {
-            (self.draw_time * 7 + d) / 8
-        };
     }
 }
 
 impl Dweet for PhotonDweet {
     fn frame(&mut self, t: f64, x: &mut Context) {
+        let start = Instant::now();
+        self.traced = Duration::ZERO;
         // c.width&=i=8320 (1920 & 8320 = 128), or the scaled width; either clears the canvas.
         if self.scene.scale == 1 {
             let w = march::to_int32(x.canvas_width() as f64) & 8320;
@@ -496,7 +496,6 @@ impl Dweet for PhotonDweet {
         if x.canvas_width() != self.table.width {
             return; // someone else resized the canvas: nothing to draw into
         }
-        let start = Instant::now();
         let before = self.emitted;
         match self.budget {
             None if self.cfg.is_js_exact() && self.scene.is_dweet() => self.frame_js(t, x),
@@ -506,7 +505,18 @@ impl Dweet for PhotonDweet {
             }
             Some(budget) => self.frame_live(budget, start, x),
         }
-        self.half.observe(self.map.as_ref(), self.emitted);
+        let (half, map, emitted) = (&mut self.half, self.map.as_ref(), self.emitted);
+        self.pool.install(|| half.observe(map, emitted));
+        if self.budget.is_some() {
+            // The rest of the frame, kept back from the next frames' tracing: a slower frame
+            // is followed at once, a faster one slowly.
+            let rest = start.elapsed().saturating_sub(self.traced);
+            self.draw_time = if rest > self.draw_time {
+                rest
+            } else {
+                (self.draw_time * 7 + rest) / 8
+            };
+        }
         let secs = start.elapsed().as_secs_f64();
         if secs > 0.0 {
             let now = (self.emitted - before) as f64 / secs;

@@ -893,7 +893,9 @@ fn the_photon_window_keeps_the_sites_pace_and_converges() {
     let Some(x) = x_server() else { return };
     let dir = TempDir::new("photon-pace");
     for args in [
-        &["run", "photon", "--model", "fast", "--scale", "4", "--report"][..],
+        &[
+            "run", "photon", "--model", "fast", "--scale", "4", "--report",
+        ][..],
         &["run", "photon", "--report"][..], // the default: chains at the window's scale
     ] {
         let live = Live::start_titled(&x, &dir.0, args, "^dweet photon");
