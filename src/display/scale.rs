@@ -107,6 +107,8 @@ pub(super) fn scale_over(
     // than 4) leave the run loop nothing to share: the rows then go four pixels at a time,
     // each with its own taps, reading the canvas bytes straight (no f32 copy of a big canvas).
     let gather = runs.len() * 4 > w as usize;
+    // The largest source column any tap reads (checked once against each row's length).
+    let max_tap = cols.iter().map(|t| t.i0.max(t.i1)).max().unwrap_or(0);
     let tex: Vec<[f32; 4]> = if gather {
         Vec::new()
     } else {
@@ -132,7 +134,8 @@ pub(super) fn scale_over(
             if gather {
                 let line = |i: u32| &bytes[4 * (i * sw) as usize..][..4 * sw as usize];
                 let rows = (line(ty.i0), line(ty.i1));
-                if !gather_row(row, rows, &cols, &wx0, &wx1, (ty.w0, ty.w1), d, post) {
+                let taps = (&cols[..], max_tap);
+                if !gather_row(row, rows, taps, &wx0, &wx1, (ty.w0, ty.w1), d, post) {
                     gather_row_scalar(row, rows, &cols, &wx0, &wx1, (ty.w0, ty.w1), d, post);
                 }
                 return;
@@ -327,7 +330,7 @@ fn gather_row_scalar(
 fn gather_row(
     row: &mut [u8],
     (r0, r1): (&[u8], &[u8]),
-    cols: &[Tap],
+    (cols, max_tap): (&[Tap], u32),
     wx0: &[f32],
     wx1: &[f32],
     (wy0, wy1): (f32, f32),
@@ -345,10 +348,7 @@ fn gather_row(
             return false;
         }
         let sw = r0.len().min(r1.len()) / 4;
-        if cols
-            .iter()
-            .any(|t| t.i0 as usize >= sw || t.i1 as usize >= sw)
-        {
+        if max_tap as usize >= sw {
             return false;
         }
         // SAFETY: SSE2 is part of x86-64. Every texel index was checked against both rows
@@ -418,7 +418,7 @@ fn gather_row(
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        let _ = (row, r0, r1, cols, wx0, wx1, wy0, wy1, d, post);
+        let _ = (row, r0, r1, cols, max_tap, wx0, wx1, wy0, wy1, d, post);
         false
     }
 }

@@ -187,14 +187,21 @@ pub fn split_estimate_weighted(
             let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(len));
             let (mut sd, mut sf) = (0.0f64, 0.0f64);
             // Blocks of 16 slots (a cache line of counts), every `stride`-th block.
-            let blocks = (lo / 16..hi.div_ceil(16)).filter(|b| b % stride == 0);
-            for i in blocks.flat_map(|b| 16 * b..(16 * b + 16).min(hi)) {
-                let (a, f, w) = (first[i], all[i], weights[i]);
-                let b = f.saturating_sub(a);
-                let d = a as f64 * ka - b as f64 * kb;
-                sd += w * (d * d);
-                let e = f as f64 * kf;
-                sf += w * (e * e);
+            let mut block = (lo / 16).next_multiple_of(stride);
+            while 16 * block < hi {
+                let (from, to) = (16 * block, (16 * block + 16).min(hi));
+                for ((&a, &f), &w) in first[from..to]
+                    .iter()
+                    .zip(&all[from..to])
+                    .zip(&weights[from..to])
+                {
+                    let b = f.saturating_sub(a);
+                    let d = a as f64 * ka - b as f64 * kb;
+                    sd += w * (d * d);
+                    let e = f as f64 * kf;
+                    sf += w * (e * e);
+                }
+                block += stride;
             }
             (sd, sf)
         })
