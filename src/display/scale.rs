@@ -241,9 +241,6 @@ fn run(
     // SAFETY: SSE2 is part of x86-64; every load reads 4 floats at g..g+4 <= end, every store
     // writes 16 bytes at 4g..4g+16 <= 4 end, inside the slices (checked above).
     unsafe {
-        let zero = _mm_setzero_ps();
-        let one = _mm_set1_ps(1.0);
-        let k255 = _mm_set1_ps(255.0);
         let (y0, y1) = (_mm_set1_ps(wy0), _mm_set1_ps(wy1));
         let cb: [[__m128; 4]; 4] = std::array::from_fn(|t| c[t].map(|v| _mm_set1_ps(v)));
         let db = d.map(|v| _mm_set1_ps(v));
@@ -251,45 +248,70 @@ fn run(
         let mut k = start;
         while k < end {
             let g = k.min(end - 4);
-            let x0 = _mm_loadu_ps(wx0.as_ptr().add(g));
-            let x1 = _mm_loadu_ps(wx1.as_ptr().add(g));
-            let w = [
-                _mm_mul_ps(x0, y0),
-                _mm_mul_ps(x1, y0),
-                _mm_mul_ps(x0, y1),
-                _mm_mul_ps(x1, y1),
-            ];
-            let chan = |ch: usize| {
-                let mut v = _mm_add_ps(_mm_mul_ps(w[0], cb[0][ch]), zero);
-                for t in 1..4 {
-                    v = _mm_add_ps(_mm_mul_ps(w[t], cb[t][ch]), v);
-                }
-                v
-            };
-            let a = chan(3);
-            let ia = _mm_sub_ps(one, a);
-            let out = |ch: usize, v: __m128| {
-                let o = _mm_add_ps(_mm_mul_ps(db[ch], ia), v);
-                _mm_cvtps_epi32(_mm_mul_ps(_mm_min_ps(_mm_max_ps(o, zero), one), k255))
-            };
-            let (r, gr, b) = if black && grey {
-                let v = out(0, zero);
-                (v, v, v)
-            } else if black {
-                (out(0, zero), out(1, zero), out(2, zero))
-            } else {
-                (out(0, chan(0)), out(1, chan(1)), out(2, chan(2)))
-            };
-            let a = out(3, a);
-            let px = _mm_or_si128(
-                _mm_or_si128(r, _mm_slli_epi32(gr, 8)),
-                _mm_or_si128(_mm_slli_epi32(b, 16), _mm_slli_epi32(a, 24)),
+            let x = (
+                _mm_loadu_ps(wx0.as_ptr().add(g)),
+                _mm_loadu_ps(wx1.as_ptr().add(g)),
             );
-            let px = _mm_xor_si128(px, xor);
+            let px = blend_lanes(&cb, x, (y0, y1), &db, xor, (black, grey));
             _mm_storeu_si128(row.as_mut_ptr().add(4 * g) as *mut __m128i, px);
             k = g + 4;
         }
     }
+}
+
+/// Four output pixels, one a lane: the taps `cb[tap][channel]`, weighted by the columns'
+/// `x` times the row's `y` in tiny-skia's order, source-over the background `db`, clamped,
+/// times 255 and rounded to nearest even ([`blend_px`]'s operations in each lane), packed as
+/// RGBA bytes and put through `xor`. `(black, grey)`: the taps have no colour (their colour
+/// channels are +0 and are not summed), and the background is grey too (one computation for
+/// the three colour channels). Shared by [`run`] and [`gather_row`].
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn blend_lanes(
+    cb: &[[std::arch::x86_64::__m128; 4]; 4],
+    (x0, x1): (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    (y0, y1): (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    db: &[std::arch::x86_64::__m128; 4],
+    xor: std::arch::x86_64::__m128i,
+    (black, grey): (bool, bool),
+) -> std::arch::x86_64::__m128i {
+    use std::arch::x86_64::*;
+    let zero = _mm_setzero_ps();
+    let one = _mm_set1_ps(1.0);
+    let k255 = _mm_set1_ps(255.0);
+    let w = [
+        _mm_mul_ps(x0, y0),
+        _mm_mul_ps(x1, y0),
+        _mm_mul_ps(x0, y1),
+        _mm_mul_ps(x1, y1),
+    ];
+    let chan = |ch: usize| {
+        let mut v = _mm_add_ps(_mm_mul_ps(w[0], cb[0][ch]), zero);
+        for t in 1..4 {
+            v = _mm_add_ps(_mm_mul_ps(w[t], cb[t][ch]), v);
+        }
+        v
+    };
+    let a = chan(3);
+    let ia = _mm_sub_ps(one, a);
+    let out = |ch: usize, v: __m128| {
+        let o = _mm_add_ps(_mm_mul_ps(db[ch], ia), v);
+        _mm_cvtps_epi32(_mm_mul_ps(_mm_min_ps(_mm_max_ps(o, zero), one), k255))
+    };
+    let (r, gr, b) = if black && grey {
+        let v = out(0, zero);
+        (v, v, v)
+    } else if black {
+        (out(0, zero), out(1, zero), out(2, zero))
+    } else {
+        (out(0, chan(0)), out(1, chan(1)), out(2, chan(2)))
+    };
+    let a = out(3, a);
+    let px = _mm_or_si128(
+        _mm_or_si128(r, _mm_slli_epi32(gr, 8)),
+        _mm_or_si128(_mm_slli_epi32(b, 16), _mm_slli_epi32(a, 24)),
+    );
+    _mm_xor_si128(px, xor)
 }
 
 /// [`gather_row`]'s pixels one at a time, through [`blend_px`]: where the SSE form does not
@@ -354,9 +376,6 @@ fn gather_row(
         // SAFETY: SSE2 is part of x86-64. Every texel index was checked against both rows
         // above; the weight loads read g..g+4 <= n and the stores write 4g..4g+16 <= 4n.
         unsafe {
-            let zero = _mm_setzero_ps();
-            let one = _mm_set1_ps(1.0);
-            let k255 = _mm_set1_ps(255.0);
             let (y0, y1) = (_mm_set1_ps(wy0), _mm_set1_ps(wy1));
             let db = d.map(|v| _mm_set1_ps(v));
             let xor = _mm_set1_epi32(mask as i32);
@@ -383,33 +402,11 @@ fn gather_row(
                     [a, b, c, e]
                 };
                 let cb = [tap(0), tap(1), tap(2), tap(3)];
-                let x0 = _mm_loadu_ps(wx0.as_ptr().add(g));
-                let x1 = _mm_loadu_ps(wx1.as_ptr().add(g));
-                let w = [
-                    _mm_mul_ps(x0, y0),
-                    _mm_mul_ps(x1, y0),
-                    _mm_mul_ps(x0, y1),
-                    _mm_mul_ps(x1, y1),
-                ];
-                let chan = |ch: usize| {
-                    let mut v = _mm_add_ps(_mm_mul_ps(w[0], cb[0][ch]), zero);
-                    for j in 1..4 {
-                        v = _mm_add_ps(_mm_mul_ps(w[j], cb[j][ch]), v);
-                    }
-                    v
-                };
-                let a = chan(3);
-                let ia = _mm_sub_ps(one, a);
-                let out = |ch: usize, v: __m128| {
-                    let o = _mm_add_ps(_mm_mul_ps(db[ch], ia), v);
-                    _mm_cvtps_epi32(_mm_mul_ps(_mm_min_ps(_mm_max_ps(o, zero), one), k255))
-                };
-                let (r, gr, b, a) = (out(0, chan(0)), out(1, chan(1)), out(2, chan(2)), out(3, a));
-                let px = _mm_or_si128(
-                    _mm_or_si128(r, _mm_slli_epi32(gr, 8)),
-                    _mm_or_si128(_mm_slli_epi32(b, 16), _mm_slli_epi32(a, 24)),
+                let x = (
+                    _mm_loadu_ps(wx0.as_ptr().add(g)),
+                    _mm_loadu_ps(wx1.as_ptr().add(g)),
                 );
-                let px = _mm_xor_si128(px, xor);
+                let px = blend_lanes(&cb, x, (y0, y1), &db, xor, (false, false));
                 _mm_storeu_si128(row.as_mut_ptr().add(4 * g) as *mut __m128i, px);
                 k = g + 4;
             }

@@ -145,6 +145,12 @@ pub fn split_estimate(first: &[u32], m: u64, all: &[u32], n: u64) -> Option<f64>
         let e = f as f64 * kf;
         sf += e * e;
     }
+    split_finish(sd, sf, m, n)
+}
+
+/// The estimate from the sums of a split: `sd`, the squared differences of the halves'
+/// estimates, and `sf`, the squared estimates of all `n` photons, the first half `m` of them.
+fn split_finish(sd: f64, sf: f64, m: u64, n: u64) -> Option<f64> {
     // The noise energy of all n photons, and the image's energy without it.
     let (m, n) = (m as f64, n as f64);
     let noise = sd * m * (n - m) / (n * n);
@@ -209,13 +215,7 @@ pub fn split_estimate_weighted(
     let (sd, sf) = parts
         .iter()
         .fold((0.0, 0.0), |(a, b), &(c, d)| (a + c, b + d));
-    let (m, n) = (m as f64, n as f64);
-    let noise = sd * m * (n - m) / (n * n);
-    let clean = sf - noise;
-    if !(clean > 0.0) {
-        return None;
-    }
-    Some((noise / clean).sqrt())
+    split_finish(sd, sf, m, n)
 }
 
 /// Growth in photons between two refreshes of [`HalfSplit`]'s cached estimate.
@@ -281,10 +281,7 @@ impl HalfSplit {
     }
 
     fn now(&self, map: &dyn CellMap) -> Vec<u32> {
-        match (self.visible, map.as_visible()) {
-            (true, Some(v)) => v.slot_counts().to_vec(),
-            _ => counts(&self.cells, map),
-        }
+        self.now_into(map, Vec::new())
     }
 
     /// Called after photons were traced: takes a snapshot when `emitted` has doubled since the

@@ -10,7 +10,8 @@
 //! in parallel.
 //!
 //! In a live window ([`Dweet::set_live_budget`]) a frame spends the time it is given on
-//! photons, less the time its last pixel pass took, in chunks sized from the measured rate to
+//! photons, less what the rest of its recent frames took (clearing, the pixel pass, the
+//! error estimate), in chunks sized from the measured rate to
 //! fill half the time left each, so it converges as fast as the machine allows and hands the
 //! frame back on time; headless frames never do, so they depend only on the frame number and
 //! the settings.
@@ -53,7 +54,7 @@ pub struct PhotonDweet {
     trace_rate: f64,
     /// The part of a live frame that is not tracing (clearing the canvas, the pixel pass,
     /// the error estimate's refresh), recently: the slowest, decaying.
-    draw_time: Duration,
+    rest_time: Duration,
     /// Time spent tracing in the current live frame.
     traced: Duration,
     pool: rayon::ThreadPool,
@@ -120,7 +121,7 @@ impl PhotonDweet {
             budget: None,
             rate: 0.0,
             trace_rate: 0.0,
-            draw_time: Duration::ZERO,
+            rest_time: Duration::ZERO,
             traced: Duration::ZERO,
             pool,
             heights: Vec::new(),
@@ -442,7 +443,7 @@ impl PhotonDweet {
     /// The live frame: photons until the budget, less what the rest of the frame took lately
     /// (see [`Dweet::frame`]), is spent, then the pixels.
     fn frame_live(&mut self, budget: Duration, start: Instant, x: &mut Context) {
-        let stop = start + budget.saturating_sub(self.draw_time);
+        let stop = start + budget.saturating_sub(self.rest_time);
         let mut first = true;
         loop {
             let now = Instant::now();
@@ -511,10 +512,10 @@ impl Dweet for PhotonDweet {
             // The rest of the frame, kept back from the next frames' tracing: a slower frame
             // is followed at once, a faster one slowly.
             let rest = start.elapsed().saturating_sub(self.traced);
-            self.draw_time = if rest > self.draw_time {
+            self.rest_time = if rest > self.rest_time {
                 rest
             } else {
-                (self.draw_time * 7 + rest) / 8
+                (self.rest_time * 7 + rest) / 8
             };
         }
         let secs = start.elapsed().as_secs_f64();
