@@ -882,7 +882,7 @@ fn fps_readings(live: &Live, secs: u64) -> Vec<f64> {
 /// test-profile binary (opt-level 2 with overflow checks), whose display pass is slower than
 /// the release build's. Measured on the project's 2-core machine under Xvfb, 2026-12-17: the
 /// release build held 59.9-60.1 fps at scales 1, 4, 8 (the default) and 15 (docs/performance.md);
-/// this binary showed 43-59 fps (median 47) with `--model fast --scale 4` and 26-45 fps with
+/// this binary showed 43-59 fps (median 47) with `--model fast --scale 4` and 26-50 fps with
 /// the default (scale 8). The floors fail a slideshow: the default window before the display's
 /// gathering pass and the live budget's accounting showed 4-7 fps at scale 8 when the issue was
 /// filed. The same binary fell to 13-29 fps (scale 4) minutes later with a third of the VM's

@@ -5,8 +5,9 @@
 use super::*;
 
 /// The lowest call rate accepted, in calls per second: the site's pace is 60. The test-profile
-/// binary was measured at 59-60 on the 2-core machine, and at 26 minutes later with a third of
-/// the VM's CPU stolen by its host (`top`: 33% st); a runner paced to a slideshow fails.
+/// binary passed a floor of 50 here at 16:47 UTC on 2026-12-17, and measured 26.4 calls/s at
+/// 17:17 with a third of the VM's CPU stolen by its host (`top`: 33% st); a runner paced to a
+/// slideshow fails.
 const JS_PACE_FLOOR: f64 = 20.0;
 /// The highest: a runner that catches up after a slow frame, or runs unpaced, goes past it.
 const JS_PACE_CEILING: f64 = 62.0;
