@@ -384,8 +384,8 @@ fn row10_microtasks_run_after_each_call() {
     );
     assert_peak_under(&r, 256 * MIB);
     // A queue that never empties times out like a loop. Each job of this chain keeps the
-    // promise before it pending, so it also grows the heap (486 MiB of peak RSS after 5.35 s here, with --memory 2G): with room
-    // for 4.1 s of it, it can only time out.
+    // promise before it pending, so it also grows the heap (486 MiB of peak RSS after 5.35 s
+    // here, with --memory 2G): with room for 4.1 s of it, it can only time out.
     let (r, _) = capture(
         "promise-loop",
         "f=()=>Promise.resolve().then(f);f()",
