@@ -50,5 +50,10 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotter needs a system font this machine may not have.
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);

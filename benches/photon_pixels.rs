@@ -34,5 +34,10 @@ fn pixel_pass(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, pixel_pass);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotter needs a system font this machine may not have.
+    config = Criterion::default().without_plots();
+    targets = pixel_pass
+}
 criterion_main!(benches);

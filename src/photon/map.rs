@@ -107,15 +107,37 @@ pub fn add_indices(counts: &mut [u32], batches: &[Batch]) -> u64 {
             .enumerate()
             .for_each(|(k, part)| {
                 let base = (k * chunk) as u32;
-                for i in batches.iter().flat_map(|b| &b.indices) {
-                    let j = i.wrapping_sub(base) as usize;
-                    if j < part.len() {
-                        part[j] = part[j].saturating_add(1);
-                    }
+                for b in batches {
+                    add_part(part, base, &b.indices);
                 }
             });
     }
     n as u64
+}
+
+/// Adds the indices that fall in `part` (the counts from `base` on), fetching the count of an
+/// index a few ahead while this one is added: a large map's counts are far from the cache.
+#[inline]
+fn add_part(part: &mut [u32], base: u32, indices: &[u32]) {
+    const AHEAD: usize = 16;
+    for (k, i) in indices.iter().enumerate() {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(next) = indices.get(k + AHEAD) {
+            let j = next.wrapping_sub(base) as usize;
+            if j < part.len() {
+                // SAFETY: SSE is part of x86_64; a prefetch is a hint that reads nothing into
+                // the program, and the pointer is to an element of `part`, in bounds.
+                unsafe {
+                    use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+                    _mm_prefetch::<_MM_HINT_T0>(part.as_ptr().add(j) as *const i8);
+                }
+            }
+        }
+        let j = i.wrapping_sub(base) as usize;
+        if j < part.len() {
+            part[j] = part[j].saturating_add(1);
+        }
+    }
 }
 
 /// Where a [`DenseGrid`] keeps each cell: its key range and its row-major layout (x fastest).
