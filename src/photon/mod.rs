@@ -2,50 +2,59 @@
 //! counted into a map of unit cells, and read back through a camera.
 //!
 //! The parts, top-down:
-//! - [`PhotonDweet`] ([`photon_dweet`]): the [`Dweet`]; [`Config`] ([`config`]): its settings;
+//! - [`PhotonDweet`] (`photon_dweet.rs`): the [`Dweet`]; [`Config`] (`config.rs`): its settings;
 //! - [`scene`]: the room, block, light and camera, and the dweet's bitwise solid test;
 //! - [`march`]: the kernel, one photon's flight with rattles and absorption;
-//! - [`models`]: how a step is chosen ([`models::ModelKind`] lists them);
-//! - [`batches`]: how photons are cut into tasks for the thread pool;
+//! - [`models`]: how a step is chosen ([`ModelKind`] lists them);
+//! - `batches.rs`: how photons are cut into tasks for the thread pool ([`BATCH`] a task);
 //! - [`crate::jsmath`]: V8's `Math.sin`, bit for bit, for the replay's PRNG;
-//! - [`map`]: the counts of every cell, in a dense grid or a hash map; [`visible`]: the counts
-//!   of only the cells the camera reads, the default for every model but the JavaScript-exact
-//!   replay;
-//! - [`camera`]: the pixel → cell table, marched once;
+//! - [`map`]: the counts of every cell, in a dense grid or a hash map; [`VisibleMap`]
+//!   (`visible.rs`): the counts of only the cells the camera reads, the default for every
+//!   model but the JavaScript-exact replay;
+//! - [`CameraTable`] (`camera.rs`): the pixel → cell table, marched once;
 //! - [`tone`]: count → grey → ink;
 //! - [`brdf`]: the instrument that measures what a flat surface does with photons;
-//! - [`error`], [`reference`](mod@reference), [`converge`]: how good an image is against a cached reference
-//!   after a given run time, and the cheap estimate the window title shows;
-//! - [`bench`](mod@bench): the speed measurements of `dweet bench photon`; [`format`](mod@format): numbers for people.
+//! - [`error`], [`reference`](mod@reference), [`converge`]: how good an image is against a
+//!   cached reference after a given run time, and the cheap estimate the window title shows;
+//!   [`feedback`]: what the feedback PRNG's clock does to the image;
+//! - [`bench`](mod@bench): the speed measurements of `dweet bench photon`; [`si`]
+//!   (`format.rs`): numbers for people.
+//!
+//! The public namespaces are the instruments and the kernels that tests, benches and the CLI
+//! drive directly; the dweet's own plumbing (camera, visible map, batches, config, format) is
+//! private behind the `pub use` list below.
 //!
 //! Headless runs give the same pixels for any thread count: the parallel models seed each
 //! photon from its index (or deal photons to a fixed set of chains), and counts are integers
 //! added in any order.
 
-pub mod batches;
+mod batches;
 pub mod bench;
 pub mod brdf;
-pub mod camera;
-pub mod config;
+mod camera;
+mod config;
 pub mod converge;
 pub mod error;
 pub mod feedback;
-pub mod format;
+mod format;
 pub mod map;
 pub mod march;
 pub mod models;
-pub mod photon_dweet;
+mod photon_dweet;
 pub mod reference;
 pub mod scene;
 pub mod tone;
-pub mod visible;
+mod visible;
 
 pub use batches::BATCH;
+pub use camera::{CameraTable, MAX_RAY_STEPS};
 pub use config::{
     scale_for_width, Config, MapChoice, SettingError, DEFAULT_PHOTONS, LIVE_DEFAULTS, MAX_PHOTONS,
 };
 pub use format::si;
+pub use models::ModelKind;
 pub use photon_dweet::PhotonDweet;
+pub use visible::{VisibleMap, NO_SLOT};
 
 use crate::program::Dweet;
 use crate::settings::Settings;

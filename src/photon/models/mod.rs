@@ -25,7 +25,7 @@ pub mod fast;
 #[cfg(target_arch = "x86_64")]
 pub mod fast_x4;
 pub mod ideal;
-pub mod kind;
+mod kind;
 pub mod lanes;
 pub mod replay;
 
