@@ -12,8 +12,9 @@ use std::process::ExitCode;
 pub struct VerifyArgs {
     /// The dweet (see `dweet list`).
     pub name: String,
-    /// Frames to compare: numbers and ranges (0,1,30 or 0..=120). Default 0,1,30,60,120.
+    /// Frames to compare: numbers and ranges (0,1,30 or 0..=120).
     #[arg(long, value_name = "LIST")]
+    #[cfg_attr(feature = "js", arg(default_value = dweet::verify::DEFAULT_FRAMES))]
     pub frames: Option<String>,
     /// Pass frames at this PSNR in dB or more instead of requiring identical canvases (an
     /// opt-out for ports that knowingly round differently).
