@@ -48,7 +48,10 @@ fn main() -> anyhow::Result<()> {
         );
     }
     let key = RefKey::new(ModelKind::Replay, 1, 8320, ref_photons)?;
-    let r = reference::load_or_build(key, &reference::cache_dir(), 0, |_, _| {})?;
+    // The cache `dweet converge` uses by default when DWEET_CACHE_DIR is set, else target's.
+    let cache = std::env::var_os("DWEET_CACHE_DIR")
+        .map_or("target/dweet-cache".into(), std::path::PathBuf::from);
+    let r = reference::load_or_build(key, &cache, 0, |_, _| {})?;
     let image_frames = frames * 10 / 3;
     println!(
         "\nImage after {image_frames} calls from t0, against a dweet reference of {} photons (its noise {:.4}):\n",

@@ -161,7 +161,7 @@ pub fn check_writable(p: &Path) -> Result<()> {
 /// Runs `dweet converge`.
 pub fn run(a: ConvergeArgs) -> Result<ExitCode> {
     let (cfg, key) = a.config()?;
-    let dir = a.cache_dir.clone().unwrap_or_else(reference::cache_dir);
+    let dir = a.cache_dir.clone().unwrap_or_else(cache_dir);
     let started = std::time::Instant::now();
     let mut bar = crate::cli::progress::Progress::new(
         2 * key.calls_per_half(),
@@ -389,6 +389,26 @@ pub fn plot(rep: &Report, path: &Path) -> Result<()> {
         series,
     }
     .write_png(path, 900, 600)
+}
+
+/// The cache directory: `$DWEET_CACHE_DIR`, `$XDG_CACHE_HOME/dweet`, `$HOME/.cache/dweet`, or
+/// `target/dweet-cache`, the first that is set.
+fn cache_dir() -> PathBuf {
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    if let Some(d) = var("DWEET_CACHE_DIR") {
+        return d;
+    }
+    if let Some(d) = var("XDG_CACHE_HOME") {
+        return d.join("dweet");
+    }
+    if let Some(h) = var("HOME") {
+        return h.join(".cache").join("dweet");
+    }
+    PathBuf::from("target").join("dweet-cache")
 }
 
 #[cfg(test)]

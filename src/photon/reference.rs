@@ -23,8 +23,9 @@
 //! header and the halves' per-pixel counts, and is written to a temporary file and renamed,
 //! so a reader never sees half a file. A file whose header does not match is rebuilt.
 //!
-//! Where: `$DWEET_CACHE_DIR` if set, else `$XDG_CACHE_HOME/dweet`, else `~/.cache/dweet`, else
-//! `target/dweet-cache` (see [`cache_dir`]).
+//! Where: a directory the host chooses ([`load_or_build`] takes it). The `dweet` binary uses
+//! `$DWEET_CACHE_DIR` if set, else `$XDG_CACHE_HOME/dweet`, else `~/.cache/dweet`, else
+//! `target/dweet-cache`.
 
 use super::error;
 use super::models::ModelKind;
@@ -153,26 +154,6 @@ impl Reference {
         let p = self.half_photons();
         error::rel_rmse(&self.halves[0], p, &self.halves[1], p)
     }
-}
-
-/// The cache directory: `$DWEET_CACHE_DIR`, `$XDG_CACHE_HOME/dweet`, `$HOME/.cache/dweet`, or
-/// `target/dweet-cache`, the first that is set.
-pub fn cache_dir() -> PathBuf {
-    let var = |k: &str| {
-        std::env::var_os(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-    };
-    if let Some(d) = var("DWEET_CACHE_DIR") {
-        return d;
-    }
-    if let Some(d) = var("XDG_CACHE_HOME") {
-        return d.join("dweet");
-    }
-    if let Some(h) = var("HOME") {
-        return h.join(".cache").join("dweet");
-    }
-    PathBuf::from("target").join("dweet-cache")
 }
 
 /// The config a half is traced with.
