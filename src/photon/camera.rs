@@ -7,10 +7,12 @@
 //! so a ray stops in the surface's first layer of cells, where a photon's first landing is.
 //!
 //! Positions are `eye + n·D`, which for the dweet's dyadic steps is exactly what the
-//! JavaScript's repeated `X+=p` gives. At scale `k` a ray first moves `k` steps at a time and
-//! then steps back to find the first solid step; a feature thinner than `k` cells along a ray
-//! could be stepped over, which in this scene (the block is 33·k cells wide) only happens at
-//! the block's very edges.
+//! JavaScript's repeated `X+=p` gives. The dweet's own scene is marched step by step with its
+//! bitwise solid test ([`build`]). A scaled scene, whose rays are up to 15 times longer, has
+//! each ray's first solid step found from the two boxes' planes ([`build_from_boxes`]): the
+//! same `n` the step-by-step march finds (tested at every pixel of scale 3), in a few tests a
+//! ray instead of one a step. [`build`] with `coarse = k` (k steps at a time, then back) is the
+//! older shortcut, kept for the tests: it can step over a feature thinner than `k` cells.
 
 use super::march::{cell_of, Cell};
 use super::scene::{Scene, Vec3};
@@ -97,6 +99,125 @@ pub fn build(scene: &Scene, solid: impl Fn(Vec3) -> bool + Sync) -> CameraTable 
     }
 }
 
+/// The pixel → cell table of a scene's boxes ([`Scene::solid`]: outside the room or inside the
+/// block), each ray's first solid step found from the boxes' planes ([`first_solid_step`])
+/// instead of marched: exactly what [`build`] with the step-by-step march finds, in a few tests
+/// a ray. `steps` counts those tests.
+pub fn build_from_boxes(scene: &Scene) -> CameraTable {
+    let (w, rows) = (scene.width, scene.rows);
+    let per_row: Vec<(Vec<Option<Cell>>, u64)> = (0..rows)
+        .into_par_iter()
+        .map(|py| {
+            let mut steps = 0;
+            let cells = (0..w)
+                .map(|px| {
+                    let d = direction(scene, px, py);
+                    let (n, s) = first_solid_step(scene, scene.eye, d);
+                    steps += s;
+                    n.map(|n| cell_of(along(scene.eye, d, n)))
+                })
+                .collect();
+            (cells, steps)
+        })
+        .collect();
+    let steps = per_row.iter().map(|r| r.1).sum();
+    CameraTable {
+        width: w,
+        rows,
+        cells: per_row.into_iter().flat_map(|r| r.0).collect(),
+        steps,
+    }
+}
+
+/// `eye + n·d`, as the march computes it.
+#[inline]
+fn along(eye: Vec3, d: Vec3, n: u64) -> Vec3 {
+    let n = n as f64;
+    [eye[0] + n * d[0], eye[1] + n * d[1], eye[2] + n * d[2]]
+}
+
+/// The first `n` in `0..=MAX_RAY_STEPS` at which `eye + n·d` is solid in `scene`'s boxes, and
+/// the tests made; `None` past the cap.
+///
+/// Along a ray each coordinate `eye[a] + n·d[a]` is monotonic in `n` (also in floating point),
+/// so "strictly inside the box on axis `a`" holds on one interval of `n` per box and axis. The
+/// room's interval starts at 0 (the eye is inside) and ends at the first `n` where some axis
+/// leaves it; the block's is the intersection of its three. Each end is found exactly by
+/// testing the predicate itself: first near the plane's real-valued crossing
+/// `(bound − eye)/d`, then by bisection of what is left, so float rounding cannot move it.
+pub fn first_solid_step(scene: &Scene, eye: Vec3, d: Vec3) -> (Option<u64>, u64) {
+    const NEVER: u64 = MAX_RAY_STEPS + 1;
+    let mut tests = 0u64;
+    let mut first_true = |pred: &dyn Fn(f64) -> bool, guess: f64| -> u64 {
+        let mut test = |n: u64| {
+            tests += 1;
+            pred(n as f64)
+        };
+        if test(0) {
+            return 0;
+        }
+        // `lo` fails, `hi` holds (or is NEVER); bracket the guess, then bisect.
+        let (mut lo, mut hi) = (0u64, NEVER);
+        let g = if guess > 0.0 {
+            guess.min(NEVER as f64) as u64
+        } else {
+            0
+        };
+        for probe in [g.saturating_sub(1), g + 2] {
+            if probe > lo && probe < hi {
+                if test(probe) {
+                    hi = probe;
+                } else {
+                    lo = probe;
+                }
+            }
+        }
+        while hi - lo > 1 {
+            let m = lo + (hi - lo) / 2;
+            if test(m) {
+                hi = m;
+            } else {
+                lo = m;
+            }
+        }
+        hi
+    };
+    let f = |a: usize, n: f64| eye[a] + n * d[a];
+    let (room, block) = (scene.room, scene.block);
+    // The room: the first n at which some axis is no longer strictly inside.
+    let mut solid_from = NEVER;
+    for a in 0..3 {
+        let n = if d[a] > 0.0 {
+            first_true(&|n| f(a, n) >= room.hi[a], (room.hi[a] - eye[a]) / d[a])
+        } else if d[a] < 0.0 {
+            first_true(&|n| f(a, n) <= room.lo[a], (room.lo[a] - eye[a]) / d[a])
+        } else if eye[a] > room.lo[a] && eye[a] < room.hi[a] {
+            NEVER
+        } else {
+            0
+        };
+        solid_from = solid_from.min(n);
+    }
+    // The block: inside from the last axis to enter to the first to leave.
+    let (mut enter, mut leave) = (0u64, NEVER);
+    for a in 0..3 {
+        let (lo, hi) = (block.lo[a], block.hi[a]);
+        if d[a] > 0.0 {
+            enter = enter.max(first_true(&|n| f(a, n) > lo, (lo - eye[a]) / d[a]));
+            leave = leave.min(first_true(&|n| f(a, n) >= hi, (hi - eye[a]) / d[a]));
+        } else if d[a] < 0.0 {
+            enter = enter.max(first_true(&|n| f(a, n) < hi, (hi - eye[a]) / d[a]));
+            leave = leave.min(first_true(&|n| f(a, n) <= lo, (lo - eye[a]) / d[a]));
+        } else if !(eye[a] > lo && eye[a] < hi) {
+            enter = NEVER;
+        }
+    }
+    if enter < leave {
+        solid_from = solid_from.min(enter);
+    }
+    ((solid_from <= MAX_RAY_STEPS).then_some(solid_from), tests)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,6 +234,32 @@ mod tests {
         assert_eq!(c[2], !55);
         // The top-left corner pixel sees the ceiling (Y in (-1, 0): key -1).
         assert_eq!(t.cells[0].unwrap()[1], -1);
+    }
+
+    #[test]
+    fn the_boxes_give_the_step_by_step_marchs_table() {
+        // Every pixel at scales 1 and 3; at scale 15 every 97th pixel (the march is slow).
+        for (scale, every) in [(1, 1), (3, 1), (15, 97)] {
+            let s = Scene::scaled(scale).unwrap();
+            let solid = |p: Vec3| s.solid(p);
+            let boxes = build_from_boxes(&s);
+            for i in (0..boxes.cells.len()).step_by(every) {
+                let (px, py) = (i as u32 % s.width, i as u32 / s.width);
+                let want = march_ray(&solid, s.eye, direction(&s, px, py), 1)
+                    .0
+                    .map(cell_of);
+                assert_eq!(boxes.cells[i], want, "scale {scale} pixel {px},{py}");
+            }
+            // A few tests a ray, where the march takes one a step.
+            assert!(
+                boxes.steps < 40 * boxes.cells.len() as u64,
+                "{}",
+                boxes.steps
+            );
+        }
+        // And the dweet's own scene with its bitwise test.
+        let d = Scene::dweet();
+        assert_eq!(build_from_boxes(&d).cells, build(&d, solid_js).cells);
     }
 
     #[test]

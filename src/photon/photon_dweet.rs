@@ -92,7 +92,7 @@ impl PhotonDweet {
             if scene.is_dweet() {
                 camera::build(&scene, solid_js)
             } else {
-                camera::build(&scene, |p| scene.solid(p))
+                camera::build_from_boxes(&scene)
             }
         });
         let (map, map_note): (Box<dyn CellMap>, _) = if cfg.full_map() {
