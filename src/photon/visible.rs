@@ -24,6 +24,7 @@
 use super::camera::CameraTable;
 use super::map::{add_indices, Batch, CellMap};
 use super::march::Cell;
+use rayon::slice::ParallelSliceMut;
 
 /// A pixel that shows no cell (its ray hit nothing).
 pub const NO_SLOT: u32 = u32::MAX;
@@ -85,7 +86,7 @@ impl VisibleMap {
     /// The map of the cells `table` reads, all at 0.
     pub fn new(table: &CameraTable) -> VisibleMap {
         let mut cells: Vec<Cell> = table.cells.iter().flatten().copied().collect();
-        cells.sort_unstable_by_key(|c| (c[2], c[1], c[0]));
+        cells.par_sort_unstable_by_key(|c| (c[2], c[1], c[0]));
         cells.dedup();
         let (mut ylo, mut yhi, mut zlo, mut zhi) = (0, -1, 0, -1);
         if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
