@@ -67,7 +67,9 @@ var time = 0, frame = 0, FPS = 60;
     var w = canvas.width, h = canvas.height;
     if (w === 0 || h === 0) return Promise.resolve({ w: w, h: h, calls: calls });
     var d = ctx.getImageData(0, 0, w, h).data;
-    return fetch(url, { method: "POST", body: d }).then(function (r) {
+    // As a Blob: a typed-array body is copied into the DevTools protocol's request events for
+    // the driver (about 1.5 s per 1920x1080 frame); a Blob body is not. Same bytes either way.
+    return fetch(url, { method: "POST", body: new Blob([d]) }).then(function (r) {
       if (!r.ok) throw new Error("POST " + url + ": " + r.status);
       return { w: w, h: h, calls: calls };
     });
