@@ -3,7 +3,8 @@
 # @napi-rs/canvas and compares it with the Rust port (see README.md). Exits non-zero when a
 # dweet's PSNR is below its threshold in config.json, or when the harness's own checks fail.
 #
-# Environment: DWEET_SKIA_PROFILE=debug|release (default debug, the build `cargo test` makes),
+# Environment: DWEET_SKIA_PROFILE=debug|release (default debug: target/debug, built with cargo's test
+#              profile, the build `cargo test` makes, so after `cargo test` nothing is rebuilt),
 #              DWEET_SKIA_OUT=DIR (images; default target/skia), extra arguments go to compare.mjs
 #              (e.g. --only default).
 set -euo pipefail
@@ -21,9 +22,13 @@ if [ ! -d "$here/node_modules/@napi-rs/canvas" ] || [ ! -d "$here/node_modules/p
 fi
 
 profile="${DWEET_SKIA_PROFILE:-debug}"
+# The dweet binary and examples/text_calls (canvas text, below), in one build: an example brings
+# the dev-dependencies in, so the features cargo unifies, and with them the units, are those of
+# `cargo test`. `--profile test` writes target/debug as `cargo test` does (a plain `cargo build`
+# would compile the crate again in the dev profile and overwrite its binary there).
 case "$profile" in
-  debug) (cd "$root" && cargo build --bin dweet) ;;
-  release) (cd "$root" && cargo build --release --bin dweet) ;;
+  debug) (cd "$root" && cargo build --profile test --bin dweet --example text_calls) ;;
+  release) (cd "$root" && cargo build --release --bin dweet --example text_calls) ;;
   *) echo "tests/harness/skia: DWEET_SKIA_PROFILE must be debug or release, not $profile" >&2; exit 2 ;;
 esac
 target="${CARGO_TARGET_DIR:-$root/target}"
@@ -36,10 +41,6 @@ node --test --test-reporter=spec "$here/selftest.mjs"
 out="${DWEET_SKIA_OUT:-$root/target/skia}"
 
 # Canvas text: the same calls in Skia and in the Rust Context (text.mjs, examples/text_calls.rs).
-case "$profile" in
-  debug) (cd "$root" && cargo build --example text_calls) ;;
-  release) (cd "$root" && cargo build --release --example text_calls) ;;
-esac
 text_rc=0
 node "$here/text.mjs" --bin "$target/$profile/examples/text_calls" --out "$out/text" || text_rc=$?
 
