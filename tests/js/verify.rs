@@ -27,15 +27,37 @@ fn verify(name: &str, frames: &str) -> (bool, serde_json::Value) {
 
 #[test]
 fn every_ported_dweet_verifies() {
-    for e in registry::all() {
+    // Each dweet's `dweet verify` is its own process, so they run side by side, one per core
+    // (vortex, squares and tiles take half a minute each); the checks are made below, in order.
+    let entries: Vec<_> = registry::all().iter().collect();
+    let frames_of = |name: &str| {
         // The photon dweet's JavaScript is slow in an interpreter (8320 rays and photons a
         // frame): its first frames hold what it does (the map fills from frame 1).
-        let frames = if e.name == "photon" {
+        if name == "photon" {
             "0,1,3"
         } else {
             "0,1,30,60,120"
-        };
-        let (ok, j) = verify(e.name, frames);
+        }
+    };
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(entries.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(vec![None; entries.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(e) = entries.get(i) else { break };
+                let got = verify(e.name, frames_of(e.name));
+                results.lock().unwrap()[i] = Some(got);
+            });
+        }
+    });
+    let results = results.into_inner().unwrap();
+    for (e, got) in entries.iter().zip(results) {
+        let frames = frames_of(e.name);
+        let (ok, j) = got.expect("every dweet was verified");
         assert!(ok, "{}: {j:#}", e.name);
         let checked = j["frames"].as_array().unwrap();
         assert_eq!(checked.len(), frames.split(',').count(), "{}", e.name);

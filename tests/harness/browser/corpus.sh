@@ -7,7 +7,8 @@
 # Usage: tests/harness/browser/corpus.sh [SAMPLE]   SAMPLE dweets spread evenly (default 24) or "all"
 # Environment: DWEET_CORPUS_BIN (default target/release/dweet, else target/debug/dweet),
 #              DWEET_CORPUS_OUT (target/corpus-browser), DWEET_CORPUS (the corpus file),
-#              DWEET_BROWSER_MIN_MEDIAN / DWEET_BROWSER_MIN_SHARE30 (the gates: see below).
+#              DWEET_BROWSER_MIN_MEDIAN / DWEET_BROWSER_MIN_SHARE30 (the gates: see below),
+#              DWEET_CORPUS_JOBS (1: dweets run at a time, in Chromium and in our engine).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
@@ -30,8 +31,9 @@ if [ -z "$bin" ]; then
   (cd "$root" && cargo build --release --bin dweet)
   bin="$root/target/release/dweet"
 fi
-node "$here/corpus_run.mjs" "${sample_args[@]}" --out "$out/chromium" --quiet
-node "$root/tests/harness/corpus/ours_run.mjs" --bin "$bin" "${sample_args[@]}" --out "$out/ours"
+jobs="${DWEET_CORPUS_JOBS:-1}"
+node "$here/corpus_run.mjs" "${sample_args[@]}" --jobs "$jobs" --out "$out/chromium" --quiet
+node "$root/tests/harness/corpus/ours_run.mjs" --bin "$bin" "${sample_args[@]}" --jobs "$jobs" --out "$out/ours"
 # The gates of the CI sample, from the measured figures (docs/browsers.md): a regression in
 # either engine's agreement with Chromium fails the run.
 exec node "$root/tests/harness/corpus/compare.mjs" --ours "$out/ours" --node "$out/chromium" --json "$out/compare.json" \

@@ -6,7 +6,11 @@
 //
 // Usage: node tests/harness/browser/corpus_run.mjs [--frames N=120] [--ids a,b | --sample K]
 //          [--out DIR=target/corpus-chromium] [--png-frames 0,30,60,119] [--seed 0]
-//          [--corpus FILE] [--quiet] [--resume]
+//          [--corpus FILE] [--quiet] [--resume] [--jobs J=1]
+// --jobs runs J dweets at a time, each worker with a Chromium of its own; the records keep the
+// sample's order. Frame times are measured in each page and J pages share the cores, so a dweet
+// near the 4.1 s limit could time out with J > 1 where it would not alone (the CI sample's
+// slowest median frame is about 130 ms).
 // --resume keeps DIR's frames and the records of dweets already done (results.partial.jsonl,
 // written one line per dweet as they finish), so a long run can be stopped and picked up.
 //
@@ -31,7 +35,7 @@ const { PNG } = require('pngjs');
 export const FRAME_TIMEOUT_MS = 4100;
 
 function parseArgs(argv) {
-  const a = { frames: 120, ids: null, sample: 0, out: join(ROOT, 'target', 'corpus-chromium'), pngFrames: [0, 30, 60, 119], seed: 0, corpus: null, quiet: false, resume: false };
+  const a = { frames: 120, ids: null, sample: 0, out: join(ROOT, 'target', 'corpus-chromium'), pngFrames: [0, 30, 60, 119], seed: 0, corpus: null, quiet: false, resume: false, jobs: 1 };
   const whole = (k, v) => {
     const n = Number(v);
     if (!Number.isInteger(n) || n < 0) throw new Error(`${k} needs whole numbers, not ${JSON.stringify(v)}`);
@@ -52,6 +56,7 @@ function parseArgs(argv) {
     else if (k === '--corpus') a.corpus = val();
     else if (k === '--quiet') a.quiet = true;
     else if (k === '--resume') a.resume = true;
+    else if (k === '--jobs') a.jobs = Math.max(1, whole(k, val()));
     else throw new Error(`unknown argument ${k}`);
   }
   a.pngFrames = [...new Set(a.pngFrames.filter((f) => f < a.frames))].sort((p, q) => p - q);
@@ -213,31 +218,46 @@ async function main() {
     rmSync(a.out, { recursive: true, force: true });
   }
   mkdirSync(framesDir, { recursive: true });
-  let browser = await launchChromium();
-  const version = browser.version();
+  const first = await launchChromium();
+  const version = first.version();
   const srv = await new Server().start();
-  console.error(`corpus_run: ${dweets.length} dweets from ${path} in Chromium ${version}, ${a.frames} frames, seed ${a.seed}, PNG frames [${a.pngFrames}]${done.size ? `, ${done.size} done before` : ''}, into ${a.out}`);
+  console.error(`corpus_run: ${dweets.length} dweets from ${path} in Chromium ${version}, ${a.frames} frames, seed ${a.seed}, PNG frames [${a.pngFrames}]${done.size ? `, ${done.size} done before` : ''}, ${a.jobs} job(s), into ${a.out}`);
   const t0 = Date.now();
-  const recs = [];
-  let k = 0;
-  for (const d of dweets) {
-    k++;
-    if (done.has(d.id)) {
-      recs.push(done.get(d.id));
-      continue;
-    }
-    if (!browser.isConnected()) browser = await launchChromium();
-    const rec = await runDweet(browser, srv, d, { frames: a.frames, pngFrames: a.pngFrames, seed: a.seed, framesDir });
-    recs.push(rec);
-    appendFileSync(partial, JSON.stringify(rec) + '\n');
-    if (rec.status === 'timeout' || rec.status === 'crash') {
-      // Start afresh after a page that would not stop.
+  const recs = new Array(dweets.length);
+  let next = 0;
+  let finished = 0;
+  // Each worker takes the next dweet not yet taken, in its own browser.
+  const worker = async (browser) => {
+    try {
+      for (;;) {
+        const i = next++;
+        if (i >= dweets.length) return;
+        const d = dweets[i];
+        if (done.has(d.id)) {
+          recs[i] = done.get(d.id);
+          finished++;
+          continue;
+        }
+        if (!browser.isConnected()) browser = await launchChromium();
+        const rec = await runDweet(browser, srv, d, { frames: a.frames, pngFrames: a.pngFrames, seed: a.seed, framesDir });
+        recs[i] = rec;
+        finished++;
+        appendFileSync(partial, JSON.stringify(rec) + '\n');
+        if (rec.status === 'timeout' || rec.status === 'crash') {
+          // Start afresh after a page that would not stop.
+          await browser.close().catch(() => {});
+          browser = await launchChromium();
+        }
+        if (!a.quiet) console.error(`[${finished}/${dweets.length}] ${d.id} ${rec.status} ${rec.ms_per_frame ?? '-'} ms/frame${rec.error ? `  ${rec.error.slice(0, 90)} (frame ${rec.error_frame ?? rec.timeout_frame})` : ''}`);
+      }
+    } finally {
       await browser.close().catch(() => {});
-      browser = await launchChromium();
     }
-    if (!a.quiet) console.error(`[${k}/${dweets.length}] ${d.id} ${rec.status} ${rec.ms_per_frame ?? '-'} ms/frame${rec.error ? `  ${rec.error.slice(0, 90)} (frame ${rec.error_frame ?? rec.timeout_frame})` : ''}`);
-  }
-  await browser.close();
+  };
+  const jobs = Math.max(1, Math.min(a.jobs, dweets.length));
+  const browsers = [first];
+  for (let j = 1; j < jobs; j++) browsers.push(await launchChromium());
+  await Promise.all(browsers.map(worker));
   srv.close();
   const by = {};
   for (const r of recs) by[r.status] = (by[r.status] ?? 0) + 1;
