@@ -173,7 +173,7 @@ impl Context {
             // The same size again (`c.width=c.width`, each frame of most dweets): the bitmap
             // is cleared in place, as a new one would be, without a fresh allocation whose
             // pages fault in on first touch (8 MB at 1920x1080).
-            p.fill(tiny_skia::Color::TRANSPARENT);
+            clear_bitmap(p);
             self.state = DrawState::default();
             self.stack.clear();
             self.path = self.path.emptied();
@@ -381,5 +381,17 @@ mod tests {
         assert_eq!(x.canvas_width(), 1_000_000_000);
         x.set_canvas_width(3e9);
         assert_eq!(x.canvas_width(), 300);
+    }
+}
+
+/// Clears a bitmap to transparent, a large one in parallel stripes: at 1920x1080 the clear is
+/// an 8 MB write that one core's memory bandwidth makes the largest cost of `c.width=c.width`.
+fn clear_bitmap(p: &mut Pixmap) {
+    use rayon::prelude::*;
+    let data = p.data_mut();
+    if data.len() < 1 << 22 {
+        data.fill(0);
+    } else {
+        data.par_chunks_mut(1 << 20).for_each(|c| c.fill(0));
     }
 }
