@@ -5,21 +5,23 @@
 //! 1920 × 975 counts, where the room's volume has 573 million cells. [`VisibleMap`] keeps a
 //! count for each distinct cell of the table, in a flat `Vec<u32>`; a landing anywhere else
 //! counts in [`CellMap::total`] but is not stored. Counts of the cells it keeps are exactly
-//! those of the full map for the same photons (tested in `tests/photon_visible.rs`).
+//! those of the full map for the same photons (tested in `tests/photon/visible.rs`).
 //!
 //! **Finding a cell's slot** without a hash map: the visible cells are sorted by (Z, Y, X)
 //! key, and a table indexed by the (Y, Z) keys, over the box the visible cells span, gives
 //! each row's first slot, first and last X keys and the lengths of the runs of consecutive
-//! keys it starts and ends with, in one 16-byte entry ([`Row`]). A row whose X keys are
+//! keys it starts and ends with, in one 20-byte entry ([`Row`]). A row whose X keys are
 //! consecutive (a wall, the floor, a face of the block) finds the slot by subtraction, from
 //! that entry and the next row's start alone: one cache line, then the count's. So does a
-//! row of two runs (the two side walls, the floor on either side of the block); only a key
-//! between a row's first and last runs is searched for. A landing outside the box, or in a
-//! row with no visible cell (every landing deeper than the first layer of a side wall), is
-//! rejected after that one load. At scale 15 the structure takes about
-//! 36 MiB: 16 bytes per (Y, Z) row, and 4 + 4 bytes per visible cell for its X
-//! key and its count, plus 4 bytes per pixel for the pixel's slot
-//! ([`VisibleMap::pixel_slots`]), which the pixel pass reads instead of looking anything up.
+//! row of two runs (the two side walls, the floor on either side of the block). A row with
+//! keys between its runs (a far wall or floor, where neighbouring pixels see every other
+//! cell) has a span table, one `u16` per X key from its first to its last, read at the key.
+//! A landing outside the box, or in a row with no visible cell (every landing deeper than
+//! the first layer of a side wall), is rejected after that one load. At scale 15 the
+//! structure takes 47.7 MB (measured with [`VisibleMap::heap_bytes`]): 20 bytes per (Y, Z)
+//! row, 4 + 4 bytes per visible cell for its X key and its count, the span tables of about
+//! a thousand rows, and 4 bytes per pixel for the pixel's slot ([`VisibleMap::pixel_slots`]),
+//! which the pixel pass reads instead of looking anything up.
 
 use super::camera::CameraTable;
 use super::map::{add_indices, Batch, CellMap};
@@ -281,7 +283,7 @@ impl CellMap for VisibleMap {
 
     fn prepare(&self, hits: Vec<Cell>) -> Batch {
         // The row of a landing a few ahead is fetched while this one is looked up: at scale 15
-        // the rows (17 MiB at scale 15) are far bigger than a core's cache, and the look-up waits on them.
+        // the rows (21 MB at scale 15) are far bigger than a core's cache, and the look-up waits on them.
         const AHEAD: usize = 12;
         let mut indices = Vec::with_capacity(hits.len());
         for (i, &c) in hits.iter().enumerate() {

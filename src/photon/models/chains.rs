@@ -18,7 +18,7 @@
 //! as [`super::fast`] finds it ([`super::fast::first_landing`]) instead of marched: the
 //! positions are `p + k·s` computed once rather than summed `k` times, which moves the landing
 //! X by rounding and, through the feedback, changes which photons follow (the replay is
-//! chaotic), but not their statistics (tested against the replay in `tests/photon_chains.rs`).
+//! chaotic), but not their statistics (tested against the replay in `tests/photon/visible.rs`).
 //!
 //! A chain whose photon is capped (a step of nearly zero) restarts from the first step, as the
 //! replay does.

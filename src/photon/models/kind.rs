@@ -1,7 +1,7 @@
 //! The list of photon models, in one place: [`ModelKind`], with each model's name on the
 //! command line, its accepted aliases and its one-line help. Everything that lists the models
 //! (the CLI's `--model` help and errors, the registry's description, the README and
-//! `docs/photon.md`) is generated from this list or checked against it (`tests/photon_models.rs`).
+//! `docs/photon.md`) is generated from this list or checked against it (`tests/photon/models.rs`).
 
 /// Which photon model, by name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
