@@ -48,10 +48,7 @@ pub fn march_ray(
     d: Vec3,
     coarse: u64,
 ) -> (Option<Vec3>, u64) {
-    let at = |n: u64| {
-        let n = n as f64;
-        [eye[0] + n * d[0], eye[1] + n * d[1], eye[2] + n * d[2]]
-    };
+    let at = |n: u64| along(eye, d, n);
     let coarse = coarse.max(1);
     let mut tests = 0;
     let mut n = 0;
@@ -74,29 +71,8 @@ pub fn march_ray(
 
 /// Builds the table for `scene` with the solid test `solid`, rows in parallel.
 pub fn build(scene: &Scene, solid: impl Fn(Vec3) -> bool + Sync) -> CameraTable {
-    let (w, rows) = (scene.width, scene.rows);
     let coarse = scene.scale as u64;
-    let per_row: Vec<(Vec<Option<Cell>>, u64)> = (0..rows)
-        .into_par_iter()
-        .map(|py| {
-            let mut steps = 0;
-            let cells = (0..w)
-                .map(|px| {
-                    let (hit, s) = march_ray(&solid, scene.eye, direction(scene, px, py), coarse);
-                    steps += s;
-                    hit.map(cell_of)
-                })
-                .collect();
-            (cells, steps)
-        })
-        .collect();
-    let steps = per_row.iter().map(|r| r.1).sum();
-    CameraTable {
-        width: w,
-        rows,
-        cells: per_row.into_iter().flat_map(|r| r.0).collect(),
-        steps,
-    }
+    table(scene, |d| march_ray(&solid, scene.eye, d, coarse))
 }
 
 /// The pixel → cell table of a scene's boxes ([`Scene::solid`]: outside the room or inside the
@@ -104,6 +80,14 @@ pub fn build(scene: &Scene, solid: impl Fn(Vec3) -> bool + Sync) -> CameraTable 
 /// instead of marched: exactly what [`build`] with the step-by-step march finds, in a few tests
 /// a ray. `steps` counts those tests.
 pub fn build_from_boxes(scene: &Scene) -> CameraTable {
+    table(scene, |d| {
+        let (n, tests) = first_solid_step(scene, scene.eye, d);
+        (n.map(|n| along(scene.eye, d, n)), tests)
+    })
+}
+
+/// The table from `ray(direction)` → (first solid position, tests made), rows in parallel.
+fn table(scene: &Scene, ray: impl Fn(Vec3) -> (Option<Vec3>, u64) + Sync) -> CameraTable {
     let (w, rows) = (scene.width, scene.rows);
     let per_row: Vec<(Vec<Option<Cell>>, u64)> = (0..rows)
         .into_par_iter()
@@ -111,10 +95,9 @@ pub fn build_from_boxes(scene: &Scene) -> CameraTable {
             let mut steps = 0;
             let cells = (0..w)
                 .map(|px| {
-                    let d = direction(scene, px, py);
-                    let (n, s) = first_solid_step(scene, scene.eye, d);
+                    let (hit, s) = ray(direction(scene, px, py));
                     steps += s;
-                    n.map(|n| cell_of(along(scene.eye, d, n)))
+                    hit.map(cell_of)
                 })
                 .collect();
             (cells, steps)
