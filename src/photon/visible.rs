@@ -35,14 +35,15 @@ pub const NO_SLOT: u32 = u32::MAX;
 /// lengths of the consecutive runs of keys it starts and ends with.
 #[derive(Debug, Clone, Copy, Default)]
 struct Row {
-    /// The row's first slot, with [`GAPPED`] set when its X keys are not consecutive.
+    /// The row's first slot.
     start: u32,
     /// The X key of the row's first slot (0 for a row with none).
     x0: i32,
     /// The X key of the row's last slot.
     x1: i32,
     /// The lengths of the leading (low 16 bits) and trailing (high 16 bits) runs of
-    /// consecutive keys of a gapped row, each capped at `u16::MAX`.
+    /// consecutive keys of a gapped row (keys not all consecutive), each capped at
+    /// `u16::MAX`; 0 for a row whose keys are consecutive (or that has none).
     runs: u32,
     /// For a gapped row with keys between its runs: where its span's entries start in
     /// [`VisibleMap::spans`]; else [`NO_SPAN`].
@@ -54,9 +55,6 @@ const NO_SPAN: u32 = u32::MAX;
 
 /// An entry of [`VisibleMap::spans`] for an X key with no slot.
 const NO_KEY: u16 = u16::MAX;
-
-/// The flag in [`Row::start`] of a row whose keys must be searched.
-const GAPPED: u32 = 1 << 31;
 
 /// Counts for the cells a camera table reads.
 #[derive(Debug, Clone)]
@@ -108,8 +106,8 @@ impl VisibleMap {
             row_start[r + 1] += row_start[r];
         }
         let xs: Vec<i32> = cells.iter().map(|c| c[0]).collect();
-        // Slots fit in 31 bits: a camera table has at most MAX_AREA pixels, far below 2^31.
-        assert!(cells.len() < GAPPED as usize, "too many visible cells");
+        // Slots fit below NO_SLOT: a camera table has at most MAX_AREA pixels, far fewer.
+        assert!(cells.len() < NO_SLOT as usize, "too many visible cells");
         let mut spans = Vec::new();
         let rows = (0..=rows)
             .map(|r| {
@@ -140,7 +138,7 @@ impl VisibleMap {
                     }
                 }
                 Row {
-                    start: a | if gapped { GAPPED } else { 0 },
+                    start: a,
                     x0: run.first().copied().unwrap_or(0),
                     x1: run.last().copied().unwrap_or(0),
                     runs: if gapped {
@@ -182,9 +180,9 @@ impl VisibleMap {
         }
         let r = z as usize * self.ny as usize + y as usize;
         let (row, next) = (self.rows[r], self.rows[r + 1]);
-        let (a, b) = (row.start & !GAPPED, next.start & !GAPPED);
+        let (a, b) = (row.start, next.start);
         let d = c[0].wrapping_sub(row.x0) as u32;
-        if row.start & GAPPED == 0 {
+        if row.runs == 0 {
             // Consecutive keys (or none): the slot by subtraction.
             return (d < b - a).then(|| a + d);
         }
@@ -261,7 +259,7 @@ impl VisibleMap {
     /// The cell of `slot`.
     fn cell_of_slot(&self, slot: u32) -> Cell {
         // The row whose run holds the slot: the last row starting at or before it.
-        let r = self.rows.partition_point(|row| row.start & !GAPPED <= slot) - 1;
+        let r = self.rows.partition_point(|row| row.start <= slot) - 1;
         let (z, y) = (r / self.ny as usize, r % self.ny as usize);
         [
             self.xs[slot as usize],
@@ -402,10 +400,10 @@ mod tests {
         let (mut plain, mut two_runs, mut spans) = (0, 0, 0);
         for r in 0..m.rows.len() - 1 {
             let (row, next) = (m.rows[r], m.rows[r + 1]);
-            if row.start & !GAPPED == next.start & !GAPPED {
+            if row.start == next.start {
                 continue;
             }
-            match (row.start & GAPPED != 0, row.span != NO_SPAN) {
+            match (row.runs != 0, row.span != NO_SPAN) {
                 (false, _) => plain += 1,
                 (true, false) => two_runs += 1,
                 (true, true) => spans += 1,
