@@ -1,12 +1,14 @@
 //! How much of a corpus `dweet port` translates into Rust that compiles and verifies
 //! identical to its JavaScript.
 //!
-//! `cargo run --release --example port_corpus -- /work/shared/dweets-corpus.json [--frames 0,1,30,60] [--take N]`
+//! `cargo run --release --example port_corpus -- /work/shared/dweets-corpus.json [--frames 0,1,30,60] [--take N]
+//! [--target-dir DIR]`
 //!
 //! 1. Translates every dweet with `dweet::port` (in memory).
 //! 2. Writes all translations as modules of one scratch crate, `target/port-corpus/` (a path
 //!    dependency on this crate with the `js` feature, this project's `Cargo.lock` copied in),
-//!    and builds it offline; modules that fail to compile are dropped and the build repeated.
+//!    and builds it offline into its own target dir (`target/port-corpus/target` unless
+//!    `--target-dir` says otherwise, so that this checkout's debug build is left alone); modules that fail to compile are dropped and the build repeated.
 //! 3. Runs the scratch binary once per dweet (a child process with a time limit, so a port that
 //!    loops forever or aborts costs only itself), which verifies the port against the
 //!    JavaScript at the frames asked for, identical or fail.
@@ -78,8 +80,7 @@ fn main() -> Result<()> {
     // 2. Build them all in one scratch crate.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = root.join("target/port-corpus");
-    // This checkout's own target dir: the dependencies are built there already.
-    let target = root.join("target");
+    let target = opt("--target-dir").map_or_else(|| dir.join("target"), PathBuf::from);
     let mut alive: Vec<(u64, String, String)> = ported;
     let mut compile_failed = 0;
     let bin = loop {

@@ -348,17 +348,21 @@ impl PhotonDweet {
         )
     }
 
-    /// One `u(t)` call the JavaScript's way: photon `i`, then pixel `i`, for i from 8319 down.
+    /// One `u(t)` call the JavaScript's way: photon `i`, then pixel `i`'s height, for i from
+    /// 8319 down; then pixel `i`'s `x.fillRect(i&127, i>>7, 1, v)`, in the same order, through
+    /// the canvas's own `fillRect` (the rects do not feed back into the photons, so drawing
+    /// them after the loop gives the JavaScript's canvas).
     fn frame_js(&mut self, t: f64, x: &mut Context) {
         let w = self.table.width;
-        let px = x.pixels_mut();
         self.heights.resize(self.table.cells.len(), f64::NAN);
         for i in (0..self.table.cells.len() as u32).rev() {
             self.trace_replay_with(1, solid_js_fast);
             let count = self.table.cells[i as usize].map_or(0, |c| self.map.get(c));
-            let v = tone::js_height(count, t);
-            self.heights[i as usize] = v;
-            tone::ink_column(px, w, i % w, i / w, v);
+            self.heights[i as usize] = tone::js_height(count, t);
+        }
+        for i in (0..self.table.cells.len() as u32).rev() {
+            let v = self.heights[i as usize];
+            x.fill_rect((i % w) as f64, (i / w) as f64, 1.0, v);
         }
     }
 

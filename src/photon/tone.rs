@@ -5,8 +5,8 @@
 //! turns the black ink into light. `u[k]/t` is the count per second of photons traced, since
 //! the dweet traces a fixed 8320 photons per frame; a cell never hit gives `undefined/t`, NaN,
 //! and at t = 0 every count gives Infinity: `fillRect` ignores both, so those pixels stay black.
-//! [`js_height`] is that expression, and [`ink_column`] what the browser does with it,
-//! including a `v` over 1 spilling into the row below.
+//! [`js_height`] is that expression; the JavaScript-exact path hands it to the canvas's own
+//! `fillRect` (Skia's rect coverage, a `v` over 1 spilling into the row below).
 //!
 //! [`Tone`] is the general form, for any number of photons per frame and any scale: the count
 //! is normalised by the photons emitted so far (so the brightness stays put as counts grow),
@@ -81,37 +81,6 @@ impl Tone {
 #[inline]
 pub fn alpha_of(cov: f64) -> u8 {
     (cov.clamp(0.0, 1.0) * 255.0).round() as u8
-}
-
-/// `x.fillRect(px, py, 1, v)` in opaque black on a premultiplied RGBA buffer `w` pixels wide,
-/// as the browser's analytic anti-aliasing covers it: each row the rect overlaps gets that
-/// fraction of black, source-over, so a `v` over 1 also darkens the rows below. NaN, infinite,
-/// zero or negative `v` draws nothing (the dweet's `v` is never negative).
-pub fn ink_column(px: &mut [tiny_skia::PremultipliedColorU8], w: u32, x: u32, y: u32, v: f64) {
-    if !(v.is_finite() && v > 0.0) || x >= w {
-        return;
-    }
-    let rows = px.len() / w as usize;
-    let (top, bottom) = (y as f64, y as f64 + v);
-    let mut row = y as usize;
-    while row < rows && (row as f64) < bottom {
-        let cov = (bottom.min(row as f64 + 1.0) - top.max(row as f64)).clamp(0.0, 1.0);
-        let a = alpha_of(cov) as u32;
-        let p = &mut px[row * w as usize + x as usize];
-        let old = p.alpha() as u32;
-        let na = old + (a * (255 - old) + 127) / 255;
-        // Black ink: premultiplied colour channels scale down with the cover.
-        let keep = 255 - a;
-        let ch = |c: u8| ((c as u32 * keep + 127) / 255) as u8;
-        *p = tiny_skia::PremultipliedColorU8::from_rgba(
-            ch(p.red()),
-            ch(p.green()),
-            ch(p.blue()),
-            na.min(255) as u8,
-        )
-        .unwrap_or(*p);
-        row += 1;
-    }
 }
 
 /// Writes a grey `v` in [0, 1] as black ink of alpha `v` on a cleared pixel (the scaled and
@@ -214,7 +183,6 @@ impl AlphaTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tiny_skia::PremultipliedColorU8 as P;
 
     #[test]
     fn js_height_matches_the_expression() {
@@ -266,20 +234,5 @@ mod tests {
             }
             assert_eq!(t.lut(10), lut[..10]);
         }
-    }
-
-    #[test]
-    fn ink_column_spills_past_one() {
-        let mut px = vec![P::from_rgba(0, 0, 0, 0).unwrap(); 3 * 2];
-        ink_column(&mut px, 2, 1, 0, 1.5);
-        assert_eq!(px[1].alpha(), 255);
-        assert_eq!(px[3].alpha(), 128);
-        assert_eq!(px[5].alpha(), 0);
-        ink_column(&mut px, 2, 1, 1, 0.5); // over half-covered: 128 + 128*127/255
-        assert_eq!(px[3].alpha() as u32, 128 + (128 * 127 + 127) / 255);
-        for bad in [f64::NAN, f64::INFINITY, 0.0, -1.0] {
-            ink_column(&mut px, 2, 0, 0, bad);
-        }
-        assert_eq!(px[0].alpha(), 0);
     }
 }

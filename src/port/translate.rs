@@ -77,6 +77,16 @@ impl Code {
             format!("({})", self.s)
         }
     }
+
+    /// As the left operand of a binary operator: a block or `if` is wrapped too, since at the
+    /// start of a statement Rust would read it as a statement (`{ i += 1.0; i } < 9.0`).
+    fn lhs(&self) -> String {
+        if self.atom && !(self.s.starts_with('{') || self.s.starts_with("if ")) {
+            self.s.clone()
+        } else {
+            format!("({})", self.s)
+        }
+    }
 }
 
 /// The result of translating a dweet.
@@ -111,6 +121,34 @@ pub fn float_lit(v: f64) -> String {
 
 fn str_lit(s: &str) -> String {
     format!("{s:?}")
+}
+
+/// The inside of a `format!` string for a literal made by [`str_lit`] (quotes included): its
+/// braces doubled, its escapes (`\u{2003}` among them) kept as they are.
+fn fmt_piece(lit: &str) -> String {
+    let mut out = String::with_capacity(lit.len());
+    let mut chars = lit[1..lit.len() - 1].chars();
+    while let Some(ch) = chars.next() {
+        match ch {
+            '\\' => {
+                out.push(ch);
+                let Some(e) = chars.next() else { break };
+                out.push(e);
+                if e == 'u' {
+                    for d in chars.by_ref() {
+                        out.push(d);
+                        if d == '}' {
+                            break;
+                        }
+                    }
+                }
+            }
+            '{' => out.push_str("{{"),
+            '}' => out.push_str("}}"),
+            _ => out.push(ch),
+        }
+    }
+    out
 }
 
 const RUST_WORDS: &[&str] = &[
@@ -998,8 +1036,7 @@ impl Gen {
                 let mut args = Vec::new();
                 let mut pure = true;
                 for (k, p) in pieces.iter().enumerate() {
-                    let lit = str_lit(p);
-                    fmt_s += &lit[1..lit.len() - 1].replace('{', "{{").replace('}', "}}");
+                    fmt_s += &fmt_piece(&str_lit(p));
                     if let Some(e) = exprs.get(k) {
                         let c = self.expr(e)?;
                         let s = self.to_str(&c)?;
@@ -1102,7 +1139,7 @@ impl Gen {
                 let (ca, cb) = (self.expr(a)?, self.expr(b)?);
                 if ca.ty == Ty::Bool && cb.ty == Ty::Bool {
                     return Ok(Code::new(
-                        format!("{} {op} {}", ca.op(), cb.op()),
+                        format!("{} {op} {}", ca.lhs(), cb.op()),
                         Ty::Bool,
                         ca.pure && cb.pure,
                         false,
@@ -1206,7 +1243,7 @@ impl Gen {
             let (mut fmt_s, mut args) = (String::new(), Vec::new());
             for s in [&sa, &sb] {
                 if let Some(l) = &s.lit {
-                    fmt_s += &l[1..l.len() - 1].replace('{', "{{").replace('}', "}}");
+                    fmt_s += &fmt_piece(l);
                 } else if let Some(rest) = s.s.strip_prefix("format!(\"") {
                     // A format! made here: splice its pieces in.
                     let (f, a) = split_format(rest);
@@ -1228,7 +1265,7 @@ impl Gen {
             let rop = if op.starts_with('=') { "==" } else { "!=" };
             if ca.ty == Ty::Str && cb.ty == Ty::Str {
                 return Ok(Code::new(
-                    format!("{} {rop} {}", ca.op(), cb.op()),
+                    format!("{} {rop} {}", ca.lhs(), cb.op()),
                     Ty::Bool,
                     pure,
                     false,
@@ -1241,7 +1278,7 @@ impl Gen {
                     (self.to_num(&ca)?, self.to_num(&cb)?)
                 };
                 return Ok(Code::new(
-                    format!("{} {rop} {}", na.op(), nb.op()),
+                    format!("{} {rop} {}", na.lhs(), nb.op()),
                     Ty::Bool,
                     pure,
                     false,
@@ -1253,7 +1290,7 @@ impl Gen {
         let f = |s: String| Code::new(s, Ty::Num, pure, true);
         Ok(match op {
             "+" | "-" | "*" | "/" | "%" => Code::new(
-                format!("{} {op} {}", na.op(), nb.op()),
+                format!("{} {op} {}", na.lhs(), nb.op()),
                 Ty::Num,
                 pure,
                 false,
@@ -1266,7 +1303,7 @@ impl Gen {
             ">>" => f(format!("js::shr({}, {})", na.s, nb.s)),
             ">>>" => f(format!("js::ushr({}, {})", na.s, nb.s)),
             "<" | ">" | "<=" | ">=" => Code::new(
-                format!("{} {op} {}", na.op(), nb.op()),
+                format!("{} {op} {}", na.lhs(), nb.op()),
                 Ty::Bool,
                 pure,
                 false,
@@ -1613,6 +1650,31 @@ mod tests {
             t.code
         );
         assert_eq!(t.globals, vec!["i"]);
+    }
+
+    #[test]
+    fn a_block_on_the_left_of_an_operator_is_wrapped() {
+        // `++i<900` as the last of a comma list: a block that would start a statement.
+        let t = translate("for(i=0;q=i*2,++i<900;)x.fillRect(q,0,1,1)").unwrap();
+        assert!(t.code.contains("({ i += 1.0; i }) < 900.0"), "{}", t.code);
+        let t = translate("for(i=9;a=i,i-->-9;)x.fillRect(a,0,1,1)").unwrap();
+        assert!(
+            t.code
+                .contains("({ let __o = i; i = __o - 1.0; __o }) > (-9.0)"),
+            "{}",
+            t.code
+        );
+    }
+
+    #[test]
+    fn escapes_in_strings_keep_their_braces_in_format() {
+        let t = translate("r='a';x.fillText(r+'\\u2003{x}\\u2003'+r,0,9)").unwrap();
+        assert!(
+            t.code.contains(r#"format!("{}\u{2003}{{x}}\u{2003}{}""#),
+            "{}",
+            t.code
+        );
+        assert_eq!(fmt_piece(r#""a{\u{1f335}}\"b""#), r#"a{{\u{1f335}}}\"b"#);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! `dweets/photon.js` run on the site's page in headless Chromium
 //! (tests/harness/browser/photon_check.mjs) and the port's `dweet` model for the same frames
 //! must give the same map, cell for cell, the same step state, and the same canvas, byte for
-//! byte, after every frame.
+//! byte, after every frame (the canvas as the dweet leaves it, before the site's CSS filter).
 //!
 //! The dweet's PRNG is `S(X*1e3+t)*1e4%1`, so one last-bit difference in `sin` changes every
 //! photon after it. Chromium's sin is glibc's generic build, which glibc on an x86-64 CPU with
@@ -34,22 +34,15 @@ fn hex_bytes(s: &str) -> Vec<u8> {
         .collect()
 }
 
+/// The map cell for cell, the step state bit for bit, and the canvas byte for byte: the port
+/// draws each pixel with the canvas's own `fillRect`, whose coverage of a fractional bottom
+/// edge is Skia's (`SkScan::AntiFillRect`), as Chromium's is.
 #[test]
-fn photon_port_matches_chromium_cell_for_cell() {
-    compare("photon::photon_port_matches_chromium_cell_for_cell", false);
+fn photon_port_matches_chromium_frame_for_frame() {
+    compare("photon::photon_port_matches_chromium_frame_for_frame");
 }
 
-/// Known gap: the canvas itself. `fillRect(i&127, i>>7, 1, v)` with a fractional height `v`
-/// gives the bottom pixel a partial coverage, and tiny-skia's coverage of that edge differs
-/// from Skia's by one level on a few hundred of the 138 240 pixels from frame 1 on, so the
-/// frames are not byte for byte Chromium's although the map and every height are.
-#[test]
-#[ignore = "known gap: tiny-skia's partial coverage of fractional rect edges differs from Skia's by 1 (docs/browsers.md)"]
-fn photon_port_matches_chromium_byte_for_byte() {
-    compare("photon::photon_port_matches_chromium_byte_for_byte", true);
-}
-
-fn compare(name: &str, pixels: bool) {
+fn compare(name: &str) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     if !browser::ready(&root, "chromium", "the photon port against Chromium") {
         return;
@@ -62,7 +55,7 @@ fn compare(name: &str, pixels: bool) {
     )) && !fma_off
     {
         let o = Command::new(std::env::current_exe().expect("test binary"))
-            .args(["--exact", name, "--nocapture", "--include-ignored"])
+            .args(["--exact", name, "--nocapture"])
             .env("GLIBC_TUNABLES", "glibc.cpu.hwcaps=-FMA")
             .output()
             .expect("rerun the test binary");
@@ -126,9 +119,7 @@ fn compare(name: &str, pixels: bool) {
             "frame {f}: {differ} of {} pixels differ, by at most {max}",
             w * h
         );
-        if pixels {
-            assert_eq!(differ, 0, "frame {f}: {differ} of {} pixels differ", w * h);
-        }
+        assert_eq!(differ, 0, "frame {f}: {differ} of {} pixels differ", w * h);
     }
     let cells: Vec<([i32; 3], u32)> = js["cells"]
         .as_array()
