@@ -1,14 +1,18 @@
 //! How much of a corpus `dweet port` translates into Rust that compiles and verifies
 //! identical to its JavaScript.
 //!
-//! `cargo run --release --example port_corpus -- /work/shared/dweets-corpus.json [--frames 0,1,30,60] [--take N]
-//! [--target-dir DIR]`
+//! `cargo run --release --example port_corpus -- /work/shared/dweets-corpus.json
+//! [--frames 0,1,30,60] [--take N] [--target-dir DIR] [--jobs J] [--translate-only]`
+//!
+//! `--translate-only` stops after step 1 and prints why the rest did not translate, commonest
+//! first.
 //!
 //! 1. Translates every dweet with `dweet::port` (in memory).
 //! 2. Writes all translations as modules of one scratch crate, `target/port-corpus/` (a path
 //!    dependency on this crate with the `js` feature, this project's `Cargo.lock` copied in),
 //!    and builds it offline into its own target dir (`target/port-corpus/target` unless
-//!    `--target-dir` says otherwise, so that this checkout's debug build is left alone); modules that fail to compile are dropped and the build repeated.
+//!    `--target-dir` says otherwise, so that this checkout's debug build is left alone);
+//!    modules that fail to compile are dropped and the build repeated.
 //! 3. Runs the scratch binary once per dweet (a child process with a time limit, so a port that
 //!    loops forever or aborts costs only itself), which verifies the port against the
 //!    JavaScript at the frames asked for, identical or fail.
@@ -76,6 +80,14 @@ fn main() -> Result<()> {
     }
     let translated = ported.len();
     eprintln!("translated {translated} of {total}");
+    let mut top: Vec<(String, usize)> = reasons.into_iter().collect();
+    top.sort_by(|a, b| b.1.cmp(&a.1));
+    if args.iter().any(|a| a == "--translate-only") {
+        for (r, n) in &top {
+            println!("{n:5}  {r}");
+        }
+        return Ok(());
+    }
 
     // 2. Build them all in one scratch crate.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -118,48 +130,36 @@ fn main() -> Result<()> {
         }
     };
 
-    // 3. Verify each, in its own process.
-    let mut identical = Vec::new();
-    let mut differ = 0;
-    let mut crashed = 0;
-    for (k, (id, name, _)) in alive.iter().enumerate() {
-        let mut child = Command::new(&bin)
-            .args([name.as_str(), &frames])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()?;
-        let started = Instant::now();
-        let status = loop {
-            if let Some(s) = child.try_wait()? {
-                break Some(s);
-            }
-            if started.elapsed() > Duration::from_secs(90) {
-                let _ = child.kill();
-                let _ = child.wait();
-                break None;
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        };
-        let mut out = String::new();
-        if let Some(mut so) = child.stdout.take() {
-            let _ = std::io::Read::read_to_string(&mut so, &mut out);
+    // 3. Verify each, in its own process, `--jobs` at a time (default 1).
+    let jobs: usize = opt("--jobs").map_or(1, |v| v.parse().unwrap_or(1)).max(1);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some((id, name, _)) = alive.get(k) else {
+                    break;
+                };
+                let outcome = verify_one(&bin, name, &frames);
+                let mut r = results.lock().unwrap();
+                r.push((*id, outcome));
+                if r.len() % 50 == 0 {
+                    let same = r.iter().filter(|x| x.1 == Outcome::Identical).count();
+                    eprintln!("verified {} of {}: {same} identical", r.len(), alive.len());
+                }
+            });
         }
-        match status {
-            Some(s) if s.success() && out.trim() == "identical" => identical.push(*id),
-            Some(s) if s.code() == Some(1) => differ += 1,
-            _ => crashed += 1,
-        }
-        if (k + 1) % 50 == 0 {
-            eprintln!(
-                "verified {} of {}: {} identical",
-                k + 1,
-                alive.len(),
-                identical.len()
-            );
-        }
-    }
-    let mut top: Vec<(String, usize)> = reasons.into_iter().collect();
-    top.sort_by(|a, b| b.1.cmp(&a.1));
+    });
+    let results = results.into_inner().unwrap();
+    let mut identical: Vec<u64> = results
+        .iter()
+        .filter(|r| r.1 == Outcome::Identical)
+        .map(|r| r.0)
+        .collect();
+    identical.sort_unstable();
+    let differ = results.iter().filter(|r| r.1 == Outcome::Differs).count();
+    let crashed = results.iter().filter(|r| r.1 == Outcome::Failed).count();
     let summary = serde_json::json!({
         "corpus": corpus,
         "dweets": total,
@@ -176,6 +176,49 @@ fn main() -> Result<()> {
     });
     println!("{}", serde_json::to_string_pretty(&summary)?);
     Ok(())
+}
+
+/// How one port's verification ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Outcome {
+    Identical,
+    Differs,
+    Failed,
+}
+
+/// Runs the scratch binary on one port, killed after 90 s.
+fn verify_one(bin: &Path, name: &str, frames: &str) -> Outcome {
+    let Ok(mut child) = Command::new(bin)
+        .args([name, frames])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+    else {
+        return Outcome::Failed;
+    };
+    let started = Instant::now();
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(s)) => break Some(s),
+            Ok(None) => {}
+            Err(_) => break None,
+        }
+        if started.elapsed() > Duration::from_secs(90) {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut out = String::new();
+    if let Some(mut so) = child.stdout.take() {
+        let _ = std::io::Read::read_to_string(&mut so, &mut out);
+    }
+    match status {
+        Some(s) if s.success() && out.trim() == "identical" => Outcome::Identical,
+        Some(s) if s.code() == Some(1) => Outcome::Differs,
+        _ => Outcome::Failed,
+    }
 }
 
 fn write_crate(root: &Path, dir: &PathBuf, ports: &[(u64, String, String)]) -> Result<()> {

@@ -155,9 +155,20 @@ fn lex(src: &str, base: usize) -> PResult<Vec<Token>> {
                 }
                 Tok::Num(v)
             }
-        } else if c.is_ascii_alphabetic() || c == b'_' || c == b'$' {
-            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'$') {
-                i += 1;
+        } else if c.is_ascii_alphabetic()
+            || c == b'_'
+            || c == b'$'
+            || src[i..]
+                .chars()
+                .next()
+                .is_some_and(|ch| !ch.is_ascii() && ch.is_alphabetic())
+        {
+            // Identifiers as JavaScript has them, non-ASCII letters too (`π`, `θ`).
+            while let Some(ch) = src[i..].chars().next() {
+                if !(ch.is_alphanumeric() || ch == '_' || ch == '$') {
+                    break;
+                }
+                i += ch.len_utf8();
             }
             Tok::Ident(src[start..i].to_string())
         } else if c == b'\'' || c == b'"' {

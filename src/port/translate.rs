@@ -165,7 +165,15 @@ const RUST_WORDS: &[&str] = &[
 
 /// The Rust name of a JavaScript global.
 fn rust_name(js: &str) -> String {
-    let s = js.replace('$', "_S");
+    // `$` and non-ASCII letters spelled in ASCII (`π` is `_u3c0`), so no lint fires.
+    let s: String = js
+        .chars()
+        .map(|ch| match ch {
+            '$' => "_S".to_string(),
+            ch if ch.is_ascii() => ch.to_string(),
+            ch => format!("_u{:x}", ch as u32),
+        })
+        .collect();
     if RUST_WORDS.contains(&s.as_str()) || s.starts_with("__") || s.starts_with("a_") || s == "_" {
         format!("{s}_")
     } else {
@@ -1446,7 +1454,11 @@ impl Gen {
                 _ => return no("drawImage with an unusual argument count"),
             };
             let a = self.num_args(&args[1..], n, n)?;
-            return Ok(self.emit_call(name, a.into_iter().map(|c| (c.s.clone(), c)).collect()));
+            return Ok(self.emit_call(
+                name,
+                a.into_iter().map(|c| (c.s.clone(), c)).collect(),
+                &[],
+            ));
         }
         if (m == "fill" || m == "clip") && args.len() == 1 {
             if let Expr::Str(rule) = &args[0] {
@@ -1505,14 +1517,27 @@ impl Gen {
             };
             parts.push(p);
         }
-        if codes.len() > kinds.len() {
-            return no(format!("x.{m}() with extra arguments"));
+        // Arguments past the method's own are evaluated, in order, and ignored, as WebIDL
+        // ignores them (`x.beginPath(x.arc(...))`). fill, stroke and clip take an optional
+        // first argument: only `undefined` there (a call's result) means the same as none.
+        let extras = codes.get(kinds.len()..).unwrap_or_default();
+        if let Some(first) = extras.first() {
+            if matches!(m, "fill" | "stroke" | "clip") && first.ty != Ty::Unit {
+                return no(format!("x.{m}() with a Path2D or fill rule argument"));
+            }
         }
-        Ok(self.emit_call(rust, parts))
+        let extras: Vec<Code> = extras.iter().filter(|c| !c.pure).cloned().collect();
+        if !extras.is_empty() {
+            // Every argument is then read before the extras run, as in JavaScript.
+            for p in &mut parts {
+                p.1.pure = false;
+            }
+        }
+        Ok(self.emit_call(rust, parts, &extras))
     }
 
-    fn emit_call(&mut self, rust: &str, parts: Vec<(String, Code)>) -> Code {
-        if parts.iter().all(|(_, c)| c.pure) {
+    fn emit_call(&mut self, rust: &str, parts: Vec<(String, Code)>, extras: &[Code]) -> Code {
+        if extras.is_empty() && parts.iter().all(|(_, c)| c.pure) {
             let a: Vec<String> = parts.into_iter().map(|p| p.0).collect();
             return Code::new(format!("x.{rust}({})", a.join(", ")), Ty::Unit, false, true);
         }
@@ -1532,6 +1557,9 @@ impl Gen {
                     format!("__a{k}")
                 });
             }
+        }
+        for e in extras {
+            s += &format!("let _ = {}; ", e.s);
         }
         s += &format!("x.{rust}({}) }}", a.join(", "));
         Code::new(s, Ty::Unit, false, true)
@@ -1650,6 +1678,36 @@ mod tests {
             t.code
         );
         assert_eq!(t.globals, vec!["i"]);
+    }
+
+    #[test]
+    fn extra_arguments_are_evaluated_and_ignored() {
+        let t = translate("x.beginPath(x.arc(9,9,5,0,7));x.fill(x.arc(1,1,1,0,7),x.lineTo(t,0))")
+            .unwrap();
+        assert!(
+            t.code
+                .contains("let _ = x.arc(9.0, 9.0, 5.0, 0.0, 7.0, false); x.begin_path()"),
+            "{}",
+            t.code
+        );
+        assert!(
+            t.code.contains("let _ = x.line_to(t, 0.0); x.fill()"),
+            "{}",
+            t.code
+        );
+        // The arguments are read before the extras run: `i` before `i++`.
+        let t = translate("i=0;x.moveTo(i,0,i++)").unwrap();
+        assert!(t.code.contains("let __a0 = i;"), "{}", t.code);
+        // A fill rule or a Path2D is not an extra.
+        assert!(translate("x.fill(1)").is_err());
+        assert!(translate("x.stroke('evenodd')").is_err());
+    }
+
+    #[test]
+    fn non_ascii_names_are_spelled_in_ascii() {
+        let t = translate("π=3;θ=t*π;x.fillRect(θ,0,1,1)").unwrap();
+        assert!(t.code.contains("_u3b8 = t * _u3c0"), "{}", t.code);
+        assert_eq!(t.globals, vec!["θ", "π"]);
     }
 
     #[test]
