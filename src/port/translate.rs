@@ -877,6 +877,8 @@ impl Gen {
                         ),
                         String::new(),
                     ))
+                } else if !v.pure {
+                    Ok((v.clone(), format!("{{ let __v = {}; x.{set}(__v); }}", v.s)))
                 } else {
                     Ok((v.clone(), format!("x.{set}({});", v.s)))
                 }
@@ -896,6 +898,14 @@ impl Gen {
                             true,
                         ),
                         String::new(),
+                    ))
+                } else if !rhs.pure {
+                    // The value first: it may draw (`R(fillRect(...))`), and `x` is borrowed
+                    // for the setter's call while its argument runs.
+                    let v = rhs.s.clone();
+                    Ok((
+                        rhs.clone(),
+                        format!("{{ let __v = {v}; x.{call}({}); }}", arg.1),
                     ))
                 } else {
                     Ok((rhs.clone(), format!("x.{call}({});", arg.0)))
@@ -1701,6 +1711,13 @@ mod tests {
         // A fill rule or a Path2D is not an extra.
         assert!(translate("x.fill(1)").is_err());
         assert!(translate("x.stroke('evenodd')").is_err());
+    }
+
+    #[test]
+    fn a_value_that_draws_is_made_before_its_setter_runs() {
+        let t = translate("x.shadowColor=R(x.fillRect(0,0,9,9),0,0)").unwrap();
+        assert!(t.code.contains("{ let __v = R("), "{}", t.code);
+        assert!(t.code.contains("x.set_shadow_color(__v); }"), "{}", t.code);
     }
 
     #[test]
