@@ -6,16 +6,8 @@ use dweet::registry;
 use std::process::Command;
 
 fn verify(name: &str, frames: &str) -> (bool, serde_json::Value) {
-    let mut args = vec!["verify", name, "--frames", frames, "--json"];
-    if name == "photon" {
-        // The photon port writes each column's ink in one pass and rounds a fractional bottom
-        // edge one level apart from Skia's rect coverage here and there (see the README): an
-        // explicit opt-out from "identical".
-        // Photon's JavaScript and port draw the same cells (the map check below is exact), but
-        // its 1 x v rects' partial pixels differ by a level where tiny-skia and the engine's
-        // path round differently: 80.5 dB on the raw bitmap, 64 dB in the 15x site view.
-        args.extend(["--min-psnr", "60"]);
-    }
+    // Identical, photon included: its port draws each pixel with the canvas's own fillRect.
+    let args = vec!["verify", name, "--frames", frames, "--json"];
     let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
         .args(&args)
         .output()
@@ -63,10 +55,8 @@ fn every_ported_dweet_verifies() {
         assert_eq!(checked.len(), frames.split(',').count(), "{}", e.name);
         for f in checked {
             assert_eq!(f["pass"], true, "{}: {f}", e.name);
-            if e.name != "photon" {
-                assert_eq!(f["differing_pixels"], 0, "{}: {f}", e.name);
-                assert_eq!(f["site"]["differing_pixels"], 0, "{}: {f}", e.name);
-            }
+            assert_eq!(f["differing_pixels"], 0, "{}: {f}", e.name);
+            assert_eq!(f["site"]["differing_pixels"], 0, "{}: {f}", e.name);
             if e.name == "photon" {
                 assert_eq!(f["map"]["differing"], 0, "{f}");
                 assert!(f["map"]["js_cells"].as_u64().unwrap() > 10_000, "{f}");
@@ -77,20 +67,41 @@ fn every_ported_dweet_verifies() {
 
 #[test]
 fn a_wrong_port_fails_and_bad_input_is_refused() {
-    // A threshold no real port reaches on a frame that differs at all: vortex is exact, so use
-    // photon's pixel pass (80.5 dB at frame 1, largest difference 1, see docs/javascript.md) against
-    // 95 dB.
+    // A port that is wrong by a little: photon's port against its JavaScript with the tone's
+    // `/7` made `/7.01`, so most partial pixels move by a level. 95 dB is a threshold no frame
+    // that differs that much reaches, and identical (the default) fails too.
+    let js =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/dweets/photon.js")).unwrap();
+    let wrong = js.replace("**.5/7}", "**.5/7.01}");
+    assert_ne!(
+        wrong, js,
+        "the photon JavaScript changed: pick another small change"
+    );
+    for extra in [&["--min-psnr", "95"][..], &[][..]] {
+        let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
+            .args(["verify", "photon", "--code", &wrong, "--frames", "1"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(1),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+        assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL"));
+    }
     let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
         .args(["verify", "photon", "--frames", "1", "--min-psnr", "95"])
         .output()
         .unwrap();
+    // The real port passes the same check.
     assert_eq!(
         o.status.code(),
-        Some(1),
+        Some(0),
         "{}",
         String::from_utf8_lossy(&o.stdout)
     );
-    assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL"));
     for args in [
         vec!["verify", "nope"],
         vec!["verify", "default", "--frames", "abc"],
