@@ -123,6 +123,14 @@ fn str_lit(s: &str) -> String {
     format!("{s:?}")
 }
 
+/// `x.{set}(...)` with the value made first into `__v` (`via` reads it): the form for a value
+/// that is kept (`keep`: the block's value is `__v`) or that has effects of its own, which
+/// must not run while `x` is borrowed for the setter (`x.shadowColor=R(x.fillRect(...))`).
+fn set_via(set: &str, value: &str, via: &str, keep: bool) -> String {
+    let tail = if keep { " __v" } else { "" };
+    format!("{{ let __v = {value}; x.{set}({via});{tail} }}")
+}
+
 /// The inside of a `format!` string for a literal made by [`str_lit`] (quotes included): its
 /// braces doubled, its escapes (`\u{2003}` among them) kept as they are.
 fn fmt_piece(lit: &str) -> String {
@@ -868,17 +876,10 @@ impl Gen {
                 let v = self.to_num(&rhs)?;
                 let set = format!("set_canvas_{which}");
                 if tmp_needed {
-                    Ok((
-                        Code::new(
-                            format!("{{ let __v = {}; x.{set}(__v); __v }}", v.s),
-                            Ty::Num,
-                            false,
-                            true,
-                        ),
-                        String::new(),
-                    ))
+                    let block = set_via(&set, &v.s, "__v", true);
+                    Ok((Code::new(block, Ty::Num, false, true), String::new()))
                 } else if !v.pure {
-                    Ok((v.clone(), format!("{{ let __v = {}; x.{set}(__v); }}", v.s)))
+                    Ok((v.clone(), set_via(&set, &v.s, "__v", false)))
                 } else {
                     Ok((v.clone(), format!("x.{set}({});", v.s)))
                 }
@@ -889,24 +890,10 @@ impl Gen {
                 }
                 let (call, arg) = self.prop_setter(&p, &rhs, "__v")?;
                 if tmp_needed {
-                    let v = rhs.s.clone();
-                    Ok((
-                        Code::new(
-                            format!("{{ let __v = {v}; x.{call}({}); __v }}", arg.1),
-                            rhs.ty,
-                            false,
-                            true,
-                        ),
-                        String::new(),
-                    ))
+                    let block = set_via(&call, &rhs.s, &arg.1, true);
+                    Ok((Code::new(block, rhs.ty, false, true), String::new()))
                 } else if !rhs.pure {
-                    // The value first: it may draw (`R(fillRect(...))`), and `x` is borrowed
-                    // for the setter's call while its argument runs.
-                    let v = rhs.s.clone();
-                    Ok((
-                        rhs.clone(),
-                        format!("{{ let __v = {v}; x.{call}({}); }}", arg.1),
-                    ))
+                    Ok((rhs.clone(), set_via(&call, &rhs.s, &arg.1, false)))
                 } else {
                     Ok((rhs.clone(), format!("x.{call}({});", arg.0)))
                 }

@@ -77,31 +77,21 @@ fn a_wrong_port_fails_and_bad_input_is_refused() {
         wrong, js,
         "the photon JavaScript changed: pick another small change"
     );
-    for extra in [&["--min-psnr", "95"][..], &[][..]] {
+    // The wrong JavaScript fails with identical required and with 95 dB; the real one passes.
+    for (code, extra, want) in [
+        (&wrong, &["--min-psnr", "95"][..], 1),
+        (&wrong, &[][..], 1),
+        (&js, &["--min-psnr", "95"][..], 0),
+    ] {
         let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
-            .args(["verify", "photon", "--code", &wrong, "--frames", "1"])
+            .args(["verify", "photon", "--code", code, "--frames", "1"])
             .args(extra)
             .output()
             .unwrap();
-        assert_eq!(
-            o.status.code(),
-            Some(1),
-            "{extra:?}: {}",
-            String::from_utf8_lossy(&o.stdout)
-        );
-        assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL"));
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(want), "{extra:?}: {out}");
+        assert_eq!(out.contains("FAIL"), want == 1, "{out}");
     }
-    let o = Command::new(env!("CARGO_BIN_EXE_dweet"))
-        .args(["verify", "photon", "--frames", "1", "--min-psnr", "95"])
-        .output()
-        .unwrap();
-    // The real port passes the same check.
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
-    );
     for args in [
         vec!["verify", "nope"],
         vec!["verify", "default", "--frames", "abc"],
