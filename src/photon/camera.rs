@@ -86,28 +86,28 @@ pub fn build_from_boxes(scene: &Scene) -> CameraTable {
     })
 }
 
-/// The table from `ray(direction)` → (first solid position, tests made), rows in parallel.
+/// The table from `ray(direction)` → (first solid position, tests made), rows in parallel,
+/// written in place (one allocation of the table's size, none per row).
 fn table(scene: &Scene, ray: impl Fn(Vec3) -> (Option<Vec3>, u64) + Sync) -> CameraTable {
     let (w, rows) = (scene.width, scene.rows);
-    let per_row: Vec<(Vec<Option<Cell>>, u64)> = (0..rows)
-        .into_par_iter()
-        .map(|py| {
+    let mut cells = vec![None; w as usize * rows as usize];
+    let steps = cells
+        .par_chunks_mut(w.max(1) as usize)
+        .enumerate()
+        .map(|(py, row)| {
             let mut steps = 0;
-            let cells = (0..w)
-                .map(|px| {
-                    let (hit, s) = ray(direction(scene, px, py));
-                    steps += s;
-                    hit.map(cell_of)
-                })
-                .collect();
-            (cells, steps)
+            for (px, cell) in row.iter_mut().enumerate() {
+                let (hit, s) = ray(direction(scene, px as u32, py as u32));
+                steps += s;
+                *cell = hit.map(cell_of);
+            }
+            steps
         })
-        .collect();
-    let steps = per_row.iter().map(|r| r.1).sum();
+        .sum();
     CameraTable {
         width: w,
         rows,
-        cells: per_row.into_iter().flat_map(|r| r.0).collect(),
+        cells,
         steps,
     }
 }

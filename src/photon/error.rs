@@ -176,7 +176,7 @@ pub fn split_estimate_weighted(
     m: u64,
     all: &[u32],
     n: u64,
-    weights: &[f64],
+    weights: &[u32],
 ) -> Option<f64> {
     if m == 0 || m >= n || first.len() != all.len() || weights.len() != all.len() {
         return None;
@@ -203,6 +203,7 @@ pub fn split_estimate_weighted(
                 {
                     let b = f.saturating_sub(a);
                     let d = a as f64 * ka - b as f64 * kb;
+                    let w = w as f64;
                     sd += w * (d * d);
                     let e = f as f64 * kf;
                     sf += w * (e * e);
@@ -232,7 +233,7 @@ pub struct HalfSplit {
     visible: bool,
     /// With a visible map: how many pixels read each slot. Snapshots are then the slots'
     /// counts, and each slot's terms count once per pixel that shows it.
-    weights: Vec<f64>,
+    weights: Vec<u32>,
     snaps: Vec<(u64, Vec<u32>)>,
     cached: Option<f64>,
     cached_at: u64,
@@ -250,20 +251,20 @@ impl HalfSplit {
         }
     }
 
-    /// An estimator for the pixels of `table`, whose map is a
-    /// [`crate::photon::visible::VisibleMap`] built from that same table: it reads the counts
-    /// through the map's pixel slots ([`visible_counts`]).
-    pub fn for_visible(table: &CameraTable, map: &crate::photon::visible::VisibleMap) -> Self {
-        let mut weights = vec![0.0; map.slot_counts().len()];
+    /// An estimator for the pixels of the camera table `map` was built from, a
+    /// [`crate::photon::visible::VisibleMap`]: it reads the counts through the map's pixel
+    /// slots ([`visible_counts`]), so it keeps no cells of its own.
+    pub fn for_visible(map: &crate::photon::visible::VisibleMap) -> Self {
+        let mut weights = vec![0u32; map.slot_counts().len()];
         for &s in map.pixel_slots() {
             if let Some(w) = weights.get_mut(s as usize) {
-                *w += 1.0;
+                *w += 1;
             }
         }
         HalfSplit {
             visible: true,
             weights,
-            ..Self::new(table)
+            ..Self::default()
         }
     }
 
@@ -363,7 +364,7 @@ mod tests {
     #[test]
     fn weighted_slots_are_their_pixels() {
         // Slots shown by 1, 3 and 2 pixels: the weighted sums are the expanded pixels' sums.
-        let (first, all, w) = ([3u32, 10, 0], [7u32, 19, 4], [1.0, 3.0, 2.0]);
+        let (first, all, w) = ([3u32, 10, 0], [7u32, 19, 4], [1u32, 3, 2]);
         let expand = |v: &[u32]| -> Vec<u32> {
             v.iter()
                 .zip(w)

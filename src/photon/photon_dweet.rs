@@ -102,7 +102,7 @@ impl PhotonDweet {
             (Box::new(VisibleMap::new(&table)), None)
         };
         let half = if let Some(vm) = map.as_visible() {
-            error::HalfSplit::for_visible(&table, vm)
+            error::HalfSplit::for_visible(vm)
         } else {
             error::HalfSplit::new(&table)
         };

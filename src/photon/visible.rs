@@ -108,6 +108,8 @@ impl VisibleMap {
         let xs: Vec<i32> = cells.iter().map(|c| c[0]).collect();
         // Slots fit below NO_SLOT: a camera table has at most MAX_AREA pixels, far fewer.
         assert!(cells.len() < NO_SLOT as usize, "too many visible cells");
+        let slots = cells.len();
+        drop(cells); // the X keys and the rows are all the look-up needs
         let mut spans = Vec::new();
         let rows = (0..=rows)
             .map(|r| {
@@ -158,7 +160,7 @@ impl VisibleMap {
             rows,
             xs,
             spans,
-            counts: vec![0; cells.len()],
+            counts: vec![0; slots],
             total: 0,
             pixel_slots: Vec::new(),
         };
