@@ -144,14 +144,14 @@ fn chains_converge_to_the_replays_image() {
 /// Peak resident memory of a scale-15 run, in MiB, from a child process: this test binary run
 /// again with `DWEET_RSS_CHILD` set, tracing and drawing at scale 15 and printing its `VmHWM`.
 #[test]
-fn scale_15_peak_rss_is_under_200_mib() {
+fn scale_15_peak_rss_is_under_170_mib() {
     if std::env::var_os("DWEET_RSS_CHILD").is_some() {
         return rss_child();
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "visible::scale_15_peak_rss_is_under_200_mib",
+            "visible::scale_15_peak_rss_is_under_170_mib",
             "--nocapture",
             "--test-threads",
             "1",
@@ -169,7 +169,10 @@ fn scale_15_peak_rss_is_under_200_mib() {
         .unwrap_or_else(|| panic!("no figure in {text}"));
     eprintln!("scale 15 peak RSS: {mib:.0} MiB");
     // A full dense map at scale 15 would be 2187 MiB (and the hash map it fell back to, more).
-    assert!(mib < 200.0, "peak RSS {mib:.0} MiB at scale 15");
+    // Measured here: 184 to 206 MiB before the camera table was written in place and the
+    // estimator stopped keeping surface cells beside the visible map; 136 MiB after
+    // (2026-12-18, 2 cores). The margin is for the allocator's arenas, which vary by run.
+    assert!(mib < 170.0, "peak RSS {mib:.0} MiB at scale 15");
 }
 
 fn rss_child() {
