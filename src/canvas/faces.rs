@@ -57,7 +57,7 @@ pub enum FaceId {
 }
 
 impl FaceId {
-    const ALL: [FaceId; 6] = [
+    pub(crate) const ALL: [FaceId; 6] = [
         FaceId::Sans,
         FaceId::SansBold,
         FaceId::SansItalic,

@@ -3,7 +3,7 @@
 //! them (`VMetrics`), where Skia's glyph cache puts each glyph (`GlyphSnap`), and the
 //! glyph outline mapped into a path (`Outline`).
 
-use super::faces::{face_for, primary_face, FaceRef};
+use super::faces::{face_for, primary_face, FaceId, FaceRef};
 use super::font::FontSpec;
 use super::state::Matrix;
 use super::text::TextBaseline;
@@ -26,6 +26,9 @@ pub(crate) struct Placed {
 pub(crate) struct Line {
     pub(crate) glyphs: Vec<Placed>,
     pub(crate) width: f64,
+    /// Every glyph's pen position is at or after the one before (no kerning pulled a glyph
+    /// back past its neighbour's origin): the positions increase along the text.
+    pub(crate) monotonic: bool,
 }
 
 /// The vertical metrics of the primary face at a size, in px (Chrome's `FontMetrics`).
@@ -101,19 +104,20 @@ pub(crate) fn layout(text: &str, spec: &FontSpec) -> Line {
     let mut glyphs: Vec<Placed> = Vec::with_capacity(text.len());
     let mut pen = 0.0;
     let mut prev_char = ' ';
+    let mut memo = Memo::new();
+    let mut monotonic = true;
     for c in text.chars() {
         let c = if matches!(c, '\t' | '\n' | '\x0C' | '\r') {
             ' '
         } else {
             c
         };
-        let (face, glyph) = face_for(primary, c);
-        let loaded = face.id.face();
-        let scale = spec.size / loaded.upem();
+        let (face, glyph, advance, scale) = memo.glyph(primary, c, spec.size);
         if let Some(prev) = glyphs.last() {
             if prev.face.id == face.id && c != ' ' && prev_char != ' ' {
-                pen += loaded.kerning(prev.glyph, glyph) * scale;
+                pen += memo.kerning(face.id, prev.glyph, glyph) * scale;
             }
+            monotonic &= pen >= prev.x;
         }
         glyphs.push(Placed {
             face,
@@ -121,10 +125,104 @@ pub(crate) fn layout(text: &str, spec: &FontSpec) -> Line {
             x: pen,
             scale,
         });
-        pen += loaded.advance(glyph) * scale;
+        pen += advance * scale;
         prev_char = c;
     }
-    Line { glyphs, width: pen }
+    Line {
+        glyphs,
+        width: pen,
+        monotonic,
+    }
+}
+
+/// Direct-mapped memos of one [`layout`]: a character's face, glyph, advance (font units) and
+/// px per unit, and a glyph pair's kerning. Long text repeats its characters and pairs, and a
+/// memo's compare costs far less than the cmap and GPOS look-ups it saves (a text of ten
+/// million characters took 4 s of them). The values are those of the look-ups, so the
+/// layout is the same.
+struct Memo {
+    chars: [Option<(char, FaceRef, GlyphId, f64, f64)>; 128],
+    pairs: [Option<(FaceId, GlyphId, GlyphId, f64)>; 256],
+}
+
+impl Memo {
+    fn new() -> Memo {
+        Memo {
+            chars: [None; 128],
+            pairs: [None; 256],
+        }
+    }
+
+    fn glyph(&mut self, primary: FaceRef, c: char, size: f64) -> (FaceRef, GlyphId, f64, f64) {
+        let slot = &mut self.chars[c as usize % 128];
+        if let Some((k, face, glyph, advance, scale)) = *slot {
+            if k == c {
+                return (face, glyph, advance, scale);
+            }
+        }
+        let (face, glyph) = face_for(primary, c);
+        let loaded = face.id.face();
+        let (advance, scale) = (loaded.advance(glyph), size / loaded.upem());
+        *slot = Some((c, face, glyph, advance, scale));
+        (face, glyph, advance, scale)
+    }
+
+    fn kerning(&mut self, id: FaceId, left: GlyphId, right: GlyphId) -> f64 {
+        let slot =
+            &mut self.pairs[(left.0 as usize * 31 + right.0 as usize ^ (id as usize) << 5) % 256];
+        if let Some((i, l, r, k)) = *slot {
+            if (i, l, r) == (id, left, right) {
+                return k;
+            }
+        }
+        let k = id.face().kerning(left, right);
+        *slot = Some((id, left, right, k));
+        k
+    }
+}
+
+/// Glyph bounds, direct-mapped by face and glyph: long text repeats its glyphs, and a bound
+/// can cost an outline walk (ttf-parser finds a `glyf` bound by outlining the glyph).
+pub(crate) struct GlyphBoxes {
+    slots: [Option<(FaceId, GlyphId, Option<ttf_parser::Rect>)>; 256],
+}
+
+impl GlyphBoxes {
+    pub(crate) fn new() -> GlyphBoxes {
+        GlyphBoxes { slots: [None; 256] }
+    }
+
+    /// `face.glyph_bounding_box(glyph)`, remembered.
+    pub(crate) fn get(&mut self, id: FaceId, glyph: GlyphId) -> Option<ttf_parser::Rect> {
+        let slot = &mut self.slots[(glyph.0 as usize ^ (id as usize) << 5) % 256];
+        match *slot {
+            Some((i, g, b)) if (i, g) == (id, glyph) => b,
+            _ => {
+                let b = id.face().face.glyph_bounding_box(glyph);
+                *slot = Some((id, glyph, b));
+                b
+            }
+        }
+    }
+}
+
+/// How far left of its origin any glyph of any shipped face can reach, in ems: the widest
+/// left overhang of the faces' global boxes (`head`), plus synthetic italic's slant of their
+/// lowest point, plus one em to spare.
+pub(crate) fn max_left_reach_em() -> f64 {
+    static REACH: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *REACH.get_or_init(|| {
+        FaceId::ALL
+            .iter()
+            .map(|id| {
+                let f = id.face();
+                let b = f.face.global_bounding_box();
+                let low = (b.y_min.min(0) as f64).abs();
+                ((-(b.x_min as f64)).max(0.0) + super::faces::FAKE_ITALIC_SKEW * low) / f.upem()
+            })
+            .fold(0.0, f64::max)
+            + 1.0
+    })
 }
 
 /// The largest glyph, in device px, that Skia draws from its glyph cache (`kSkSideTooBigForAtlas`);

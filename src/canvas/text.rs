@@ -20,7 +20,7 @@
 use super::composite::Shape;
 use super::faces::{FaceRef, FAKE_ITALIC_SKEW};
 use super::font::FontSpec;
-use super::glyphs::{layout, GlyphSnap, Outline, VMetrics};
+use super::glyphs::{layout, max_left_reach_em, GlyphBoxes, GlyphSnap, Outline, VMetrics};
 use super::Context;
 use tiny_skia::{FillRule, Path, PathBuilder, Transform};
 
@@ -205,8 +205,9 @@ impl Context {
         let dy = vm.baseline_dy(self.state.text_baseline);
         // Ink: each glyph's bounds rounded out around its own origin (y down).
         let mut ink: Option<(f64, f64, f64, f64)> = None;
+        let mut boxes = GlyphBoxes::new();
         for g in &line.glyphs {
-            let Some(b) = g.face.id.face().face.glyph_bounding_box(g.glyph) else {
+            let Some(b) = boxes.get(g.face.id, g.glyph) else {
                 continue;
             };
             let s = g.scale;
@@ -352,8 +353,20 @@ impl Context {
         let seen = self.text_view();
         let m = self.state.transform;
         let mut outlines = self.admit(0, String::new)?;
-        // The last glyph's bounds: long text repeats glyphs.
-        let mut last_box = None;
+        let mut boxes = GlyphBoxes::new();
+        // Past the view's right edge, nothing after can show when the glyphs' device x only
+        // grows along the text (an axis-aligned transform that does not mirror, and pen
+        // positions that only increase): the first glyph whose origin is farther right than
+        // any glyph reaches back ends the loop.
+        let stop_right = match (
+            seen,
+            line.monotonic && m.b == 0.0 && m.c == 0.0 && m.a > 0.0,
+        ) {
+            (Some(view), true) => {
+                view.2 + max_left_reach_em() * spec.size * condense.max(1.0) * m.a + 1.0
+            }
+            _ => f64::INFINITY,
+        };
         for (i, g) in line.glyphs.iter().enumerate() {
             if i % 1024 == 1023 {
                 if self.past_deadline() {
@@ -372,14 +385,10 @@ impl Context {
             // A glyph whose box lies outside every pixel it could reach (with stroke, shadow
             // and filter) is left out: the pixels are the same, and long text costs what
             // shows of it.
-            let b = match last_box {
-                Some((id, glyph, b)) if id == g.face.id && glyph == g.glyph => b,
-                _ => {
-                    let b = g.face.id.face().face.glyph_bounding_box(g.glyph);
-                    last_box = Some((g.face.id, g.glyph, b));
-                    b
-                }
-            };
+            if m.apply(ox, oy).0 > stop_right {
+                break;
+            }
+            let b = boxes.get(g.face.id, g.glyph);
             if let (Some(view), Some(b)) = (seen, b) {
                 let (sx, sy) = (g.scale * condense, g.scale);
                 let skew = if g.face.fake_italic {
