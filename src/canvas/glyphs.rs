@@ -168,8 +168,8 @@ impl Memo {
     }
 
     fn kerning(&mut self, id: FaceId, left: GlyphId, right: GlyphId) -> f64 {
-        let slot =
-            &mut self.pairs[(left.0 as usize * 31 + right.0 as usize ^ (id as usize) << 5) % 256];
+        let slot = &mut self.pairs
+            [((left.0 as usize * 31 + right.0 as usize) ^ ((id as usize) << 5)) % 256];
         if let Some((i, l, r, k)) = *slot {
             if (i, l, r) == (id, left, right) {
                 return k;
@@ -194,7 +194,7 @@ impl GlyphBoxes {
 
     /// `face.glyph_bounding_box(glyph)`, remembered.
     pub(crate) fn get(&mut self, id: FaceId, glyph: GlyphId) -> Option<ttf_parser::Rect> {
-        let slot = &mut self.slots[(glyph.0 as usize ^ (id as usize) << 5) % 256];
+        let slot = &mut self.slots[(glyph.0 as usize ^ ((id as usize) << 5)) % 256];
         match *slot {
             Some((i, g, b)) if (i, g) == (id, glyph) => b,
             _ => {
