@@ -135,14 +135,14 @@ pub(crate) fn layout(text: &str, spec: &FontSpec) -> Line {
     }
 }
 
+/// A memoised character: it, its face and glyph, the glyph's advance and the face's px per unit.
+type CharEntry = (char, FaceRef, GlyphId, f64, f64);
+
 /// Direct-mapped memos of one [`layout`]: a character's face, glyph, advance (font units) and
 /// px per unit, and a glyph pair's kerning. Long text repeats its characters and pairs, and a
 /// memo's compare costs far less than the cmap and GPOS look-ups it saves (a text of ten
 /// million characters took 4 s of them). The values are those of the look-ups, so the
 /// layout is the same.
-/// A memoised character: it, its face and glyph, the glyph's advance and the face's px per unit.
-type CharEntry = (char, FaceRef, GlyphId, f64, f64);
-
 struct Memo {
     chars: [Option<CharEntry>; 128],
     pairs: [Option<(FaceId, GlyphId, GlyphId, f64)>; 256],
