@@ -353,3 +353,36 @@ fn extreme_sizes_and_positions_do_not_panic() {
     let p = x.pixmap().unwrap();
     assert!(p.pixels().iter().all(|c| c.red() <= c.alpha()));
 }
+
+/// Text that runs past the right edge draws exactly what the part of it that shows draws:
+/// the glyphs left out past the edge (and the loop's early end) never cut a glyph that
+/// reaches back onto the canvas, in slanted, emboldened, overhanging and condensed text.
+#[test]
+fn long_text_draws_as_its_visible_part() {
+    let unit = "Wj_f\u{2713} A";
+    let long = unit.repeat(400);
+    for font in [
+        "30px serif",
+        "italic bold 40px monospace",
+        "italic 50px Arial",
+        "bold 24px Arial",
+    ] {
+        for k in 0..12 {
+            let dx = -7.3 + 5.9 * k as f64;
+            let draw = |text: &str, max_width: Option<f64>| {
+                let mut x = Context::with_size(120, 60);
+                x.set_font(font);
+                x.set_line_width(9.0);
+                x.fill_text(text, dx, 45.0, max_width);
+                x.stroke_text(text, dx, 45.0, max_width);
+                bytes(&x)
+            };
+            // 30 characters reach well past 120 px at every size here.
+            let shown: String = long.chars().take(30).collect();
+            assert_eq!(draw(&long, None), draw(&shown, None), "{font} at {dx}");
+            // Condensed by maxWidth, the whole text shows: it must still draw every glyph.
+            let whole = draw(&long, Some(110.0));
+            assert_ne!(whole, draw("", None), "{font} condensed drew nothing");
+        }
+    }
+}
