@@ -164,47 +164,41 @@ fn row1_a_thousand_blurs_draw_nothing_and_are_reported() {
 }
 
 // Row 2 and 6: text ten million glyphs long costs what shows of it; the call is fast, within
-// budget, and every frame runs.
+// budget, and every frame runs. (Laying out and culling 1e7 glyphs took 0.73 s with the test
+// build on 2026-12-18, idle, against 4.1 s for the frame limit: no pause is expected, so none
+// is accepted.)
 #[test]
 fn rows2_6_huge_text_is_drawn_within_budget_and_time() {
-    // Row 2: ten million glyphs, in budget; drawn, or (on a loaded machine) stopped at the
-    // frame's deadline and paused, said on stderr.
-    let (r, out) = capture("text", "x.fillText('A'.repeat(1e7),0,50)", "0", "768M");
-    assert_clean_exit(&r);
-    assert_peak_under(&r, 768 * MIB);
-    assert!(r.wall < Duration::from_secs(30), "{:?}", r.wall);
-    let (s, short) = capture(
+    let (short, short_out) = capture(
         "text-short",
-        "x.fillText('A'.repeat(400),0,50)",
-        "0",
-        "768M",
-    );
-    assert_clean_exit(&s);
-    assert!(
-        png(&out, 0) == png(&short, 0)
-            || r.stderr
-                .contains("ran past the frame's time limit and was stopped"),
-        "{}",
-        r.stderr
-    );
-    // Row 6: a million glyphs, four frames: each call draws what shows, within the limit.
-    let (r, out) = capture("text6", "x.fillText('A'.repeat(1e6),0,50)", "3", "768M");
-    assert_clean_exit(&r);
-    let (s, short) = capture(
-        "text6-short",
         "x.fillText('A'.repeat(400),0,50)",
         "3",
         "768M",
     );
-    assert_clean_exit(&s);
-    // Drawn as the short text is; on a loaded machine a call may pass 4.1 s, and then the
-    // dweet is paused there, as the site pauses it, and says so.
-    assert!(
-        png(&out, 3) == png(&short, 3) || r.stderr.contains("Frame timed out, paused dweet."),
-        "{}",
-        r.stderr
-    );
+    assert_clean_exit(&short);
+    // Row 2: ten million glyphs, in budget, drawn as the short text is.
+    let (r, out) = capture("text", "x.fillText('A'.repeat(1e7),0,50)", "0", "768M");
+    assert_clean_exit(&r);
+    assert_peak_under(&r, 768 * MIB);
+    assert!(r.wall < Duration::from_secs(30), "{:?}", r.wall);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    assert!(png(&out, 0) == png(&short_out, 0), "1e7 glyphs drew otherwise");
+    // Row 6: a million glyphs, four frames: each call draws what shows, within the limit,
+    // and no frame is paused.
+    let (r, out) = capture("text6", "x.fillText('A'.repeat(1e6),0,50)", "3", "768M");
+    assert_clean_exit(&r);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    assert!(png(&out, 3) == png(&short_out, 3), "frame 3 drew otherwise");
     assert!(r.wall < Duration::from_secs(40), "{:?}", r.wall);
+    // measureText walks every glyph: ten million of them, in time.
+    let (r, _) = capture(
+        "text-measure",
+        "w=x.measureText('A'.repeat(1e7)).width;if(!(w>1e7))throw w",
+        "0",
+        "768M",
+    );
+    assert_clean_exit(&r);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
 }
 
 // Row 3: ImageData lives in the budget: past it getImageData throws Chrome's RangeError, and
