@@ -172,7 +172,7 @@ fn rows2_6_huge_text_is_drawn_within_budget_and_time() {
     let (short, short_out) = capture(
         "text-short",
         "x.fillText('A'.repeat(400),0,50)",
-        "3",
+        "0,3",
         "768M",
     );
     assert_clean_exit(&short);
