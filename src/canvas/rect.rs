@@ -151,7 +151,9 @@ impl Context {
     }
 
     /// `x.clearRect(x, y, w, h)`: makes the pixels transparent, under the current transform,
-    /// ignoring `globalAlpha` and the composite operation.
+    /// ignoring `globalAlpha` and the composite operation. Not antialiased, as in Chromium (its
+    /// clear paint is a default `PaintFlags` with the clear blend mode): a pixel whose centre
+    /// is inside is cleared whole, any other is kept whole; only the clip's edge is soft.
     pub fn clear_rect(&mut self, x: f64, y: f64, w: f64, h: f64) {
         if !finite(&[x, y, w, h]) || w == 0.0 || h == 0.0 {
             return;
@@ -170,7 +172,7 @@ impl Context {
         let mut paint = tiny_skia::Paint::default();
         paint.set_color(tiny_skia::Color::BLACK);
         paint.blend_mode = tiny_skia::BlendMode::DestinationOut;
-        paint.anti_alias = true;
+        paint.anti_alias = false; // Chromium's clear paint: see above
         let shape = Shape::Fill(FillRule::Winding);
         let (w, h) = (p.width(), p.height());
         let Some(safe) = guard::make_safe(&path, &shape, ts.to_skia(), &mut paint, w, h) else {

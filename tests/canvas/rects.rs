@@ -80,9 +80,22 @@ fn clear_rect_ignores_alpha_and_composite() {
     assert_eq!(px(&x, 4, 4), [0; 4]);
     assert_eq!(px(&x, 5, 5), [255; 4]);
     assert_eq!(px(&x, 1, 3), [255; 4]);
-    // Half a pixel of clearing leaves half the alpha.
+    // Not antialiased, as in Chromium (its clear paint never sets anti-aliasing): each edge
+    // rounds half up to a pixel boundary, and the pixels between are cleared whole. Checked
+    // against Chromium 148 (`clearRect(6,0,.5,1)`, `(10.5,0,1,1)`, `(14.25,0,.5,1)`,
+    // `(18.5,0,.5,1)`, `(2,2.5,1,1)`, 2026-12-18).
     x.clear_rect(6.0, 0.0, 0.5, 1.0);
-    assert!((cov(&x, 6, 0) - 0.5).abs() < 0.02);
+    assert_eq!(
+        px(&x, 6, 0),
+        [0; 4],
+        "6 to 6.5 rounds to 6 to 7: cleared whole"
+    );
+    x.clear_rect(6.5, 3.0, 0.5, 1.0);
+    assert_eq!(px(&x, 6, 3), [255; 4], "6.5 to 7 rounds to 7 to 7: kept");
+    x.clear_rect(0.25, 6.0, 0.5, 1.0);
+    assert_eq!(px(&x, 0, 6), [0; 4], "centre 0.5 inside: cleared whole");
+    x.clear_rect(6.5, 6.0, 1.0, 1.0);
+    assert_eq!((px(&x, 6, 6), px(&x, 7, 6)), ([255; 4], [0; 4]));
 }
 
 #[test]

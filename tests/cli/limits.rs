@@ -182,7 +182,10 @@ fn rows2_6_huge_text_is_drawn_within_budget_and_time() {
     assert_peak_under(&r, 768 * MIB);
     assert!(r.wall < Duration::from_secs(30), "{:?}", r.wall);
     assert!(r.stderr.is_empty(), "{}", r.stderr);
-    assert!(png(&out, 0) == png(&short_out, 0), "1e7 glyphs drew otherwise");
+    assert!(
+        png(&out, 0) == png(&short_out, 0),
+        "1e7 glyphs drew otherwise"
+    );
     // Row 6: a million glyphs, four frames: each call draws what shows, within the limit,
     // and no frame is paused.
     let (r, out) = capture("text6", "x.fillText('A'.repeat(1e6),0,50)", "3", "768M");
