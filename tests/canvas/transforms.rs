@@ -145,9 +145,16 @@ fn clear_rect_under_a_rotation() {
         "offset (5, 5) is 7.07 along the diagonal: outside"
     );
     assert_eq!(px(&x, 15, 15), BLACK);
-    // 45° edges are tiny-skia's worst case (see AA_TOL): its quarter-pixel span rounding
-    // over-covers them, here by 1.5 px in 100 (measured), so 2% rather than 0.5%.
-    assert_rel(1600.0 - area(&x), 100.0, 0.02, "cleared area");
+    // clearRect is not antialiased (as in Chromium): the pixels whose centres lie inside the
+    // diamond |dx| + |dy| < 5√2 ≈ 7.07 are cleared whole, the lattice points with
+    // |i| + |j| ≤ 7: 2·7² + 2·7 + 1 = 113 (Chromium 148 clears 113 here, 2026-12-18).
+    assert_eq!(1600.0 - area(&x), 113.0, "cleared area");
+    assert!(x
+        .pixmap()
+        .unwrap()
+        .pixels()
+        .iter()
+        .all(|p| p.alpha() == 0 || p.alpha() == 255));
 }
 
 #[test]
