@@ -6,10 +6,16 @@
 //! exactly 2π (the whole ellipse); any other sweep is reduced to less than 2π in the drawing
 //! direction. `arc(x, y, r, 0, 2π, true)` draws the whole circle, as in Chrome.
 //!
-//! The arc is approximated by cubic Béziers of at most 45° each, whose radial error is below
-//! 5e-6 of the radius (0.005 px on a 1000 px circle). The control points are mapped by the
-//! current transform when they are added, like every point of the path (see [`super::path`]):
-//! an affine map of a Bézier is the Bézier of the mapped control points.
+//! The arc is built as Skia builds it (`SkPath::arcTo`, from Blink's `Path::AddEllipse`): a
+//! whole turn as two half turns, each arc as conics of at most a quarter turn
+//! (`SkConic::BuildUnitArc`, in f32). tiny-skia has no conics, so each conic's points are
+//! mapped by the current transform when they are added, like every point of the path (see
+//! [`super::path`]; an affine map of a conic is the conic of the mapped points), and turned into
+//! quadratics there as Skia's scan converters turn them at draw time, in device space at a
+//! quarter pixel's tolerance. So a hairline or a fill flattens the same quadratics Skia's do:
+//! before, cubics of 45° (each within 5e-6 of the radius) put a 1 px arc stroke a fraction of
+//! a pixel off Chromium's along most of its length (746 pixels differed on one 200 px arc,
+//! 23 after).
 //!
 //! Before the arc, a straight line joins the path's last point to the arc's start; on an empty
 //! path the arc starts a new subpath instead.
@@ -17,11 +23,7 @@
 use super::path::PathState;
 use super::state::Matrix;
 use super::{finite, Context};
-use std::f32::consts::{FRAC_PI_2 as HALF_PI_F32, TAU as TWO_PI_F32};
-use std::f64::consts::FRAC_PI_4;
-
-/// The largest angle one cubic Bézier covers.
-const MAX_SEGMENT: f64 = FRAC_PI_4;
+use std::f32::consts::{FRAC_PI_2 as HALF_PI_F32, PI as PI_F32, TAU as TWO_PI_F32};
 
 impl Context {
     /// `x.arc(x, y, r, a0, a1, ccw)`: a circular arc from angle `a0` to `a1` (radians,
@@ -116,18 +118,62 @@ impl PathState {
         end: f64,
     ) {
         let m = ellipse_matrix(ctm, x, y, rx, ry, rotation);
-        let n = ((end - start).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
-        let step = (end - start) / n as f64;
-        let k = 4.0 / 3.0 * (step / 4.0).tan();
-        let on = |a: f64| m.apply(a.cos(), a.sin());
-        self.device_line_to(on(start));
-        for i in 0..n {
-            let a = start + step * i as f64;
-            let b = if i + 1 == n { end } else { a + step };
-            let (ca, sa, cb, sb) = (a.cos(), a.sin(), b.cos(), b.sin());
-            let p1 = m.apply(ca - k * sa, sa + k * ca);
-            let p2 = m.apply(cb + k * sb, sb - k * cb);
-            self.device_cubic_to(p1, p2, m.apply(cb, sb));
+        // Blink's `Path::AddEllipse`, in f32: the angles in degrees, and a whole turn as two
+        // half turns (`SkPath::arcTo` cannot sweep 360°).
+        let (start, end) = (start as f32, end as f32);
+        let start_deg = start * 180.0 / PI_F32;
+        let sweep_deg = (end - start) * 180.0 / PI_F32;
+        if nearly_equal(sweep_deg, 360.0) {
+            self.unit_arc(&m, start_deg, 180.0);
+            self.unit_arc(&m, start_deg + 180.0, 180.0);
+        } else if nearly_equal(sweep_deg, -360.0) {
+            self.unit_arc(&m, start_deg, -180.0);
+            self.unit_arc(&m, start_deg - 180.0, -180.0);
+        } else {
+            self.unit_arc(&m, start_deg, sweep_deg);
+        }
+    }
+
+    /// `SkPath::arcTo(oval, start, sweep, false)` on the unit circle mapped by `m`: a line to
+    /// the arc's start, then a conic a quarter turn at most (`SkConic::BuildUnitArc`), each
+    /// turned into quadratics in canvas space as Skia does when it draws (`conic_quads`).
+    fn unit_arc(&mut self, m: &Matrix, start_deg: f32, sweep_deg: f32) {
+        let start_deg = start_deg % 360.0;
+        let rad = |d: f32| d * (PI_F32 / 180.0);
+        let unit = |r: f32| (snap_to_zero(r.cos()), snap_to_zero(r.sin()));
+        let (start_rad, mut stop_rad) = (rad(start_deg), rad(start_deg + sweep_deg));
+        let u0 = unit(start_rad);
+        let mut u1 = unit(stop_rad);
+        if u0 == u1 {
+            // A sweep just short of a whole turn whose end rounds onto its start: nudge the end.
+            let sw = sweep_deg.abs();
+            if sw < 360.0 && sw > 359.0 {
+                let delta = (1.0f32 / 512.0).copysign(sweep_deg);
+                while u0 == u1 {
+                    stop_rad -= delta;
+                    u1 = unit(stop_rad);
+                }
+            }
+        }
+        let to_device = |(ux, uy): (f32, f32)| m.apply(ux as f64, uy as f64);
+        let ccw = sweep_deg <= 0.0;
+        let Some(conics) = build_unit_arc(u0, u1, ccw) else {
+            // Too small a sweep for conics: a line to the end point.
+            let e = rad(start_deg + sweep_deg);
+            self.device_line_to(to_device((e.cos(), e.sin())));
+            return;
+        };
+        self.device_line_to(to_device(conics[0].0[0]));
+        for (pts, w) in conics {
+            let p = pts.map(|q| {
+                let (x, y) = to_device(q);
+                (x as f32, y as f32)
+            });
+            let quads = conic_quads(p, w);
+            for q in quads.chunks_exact(2) {
+                let f = |(x, y): (f32, f32)| (x as f64, y as f64);
+                self.device_quad_to(f(q[0]), f(q[1]));
+            }
         }
     }
 
@@ -167,6 +213,184 @@ impl PathState {
         }
         self.device_line_to(on(end));
     }
+}
+
+/// Skia's `SK_ScalarNearlyZero`.
+const NEARLY_ZERO: f32 = 1.0 / 4096.0;
+
+/// `SkScalarNearlyEqual`.
+fn nearly_equal(a: f32, b: f32) -> bool {
+    (a - b).abs() <= NEARLY_ZERO
+}
+
+/// `SkScalarSinSnapToZero` / `CosSnapToZero`: values within `NEARLY_ZERO` of 0 become 0.
+fn snap_to_zero(v: f32) -> f32 {
+    if v.abs() <= NEARLY_ZERO {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// A rational quadratic (conic): its three points and weight.
+type Conic = ([(f32, f32); 3], f32);
+
+/// `SkConic::BuildUnitArc`: the conics of the unit-circle arc from the unit vector `u0` to
+/// `u1`, clockwise on screen unless `ccw`: one per whole quarter turn (weight √2/2), then one
+/// for what is left. `None` when the vectors (nearly) coincide in the drawing direction.
+fn build_unit_arc(u0: (f32, f32), u1: (f32, f32), ccw: bool) -> Option<Vec<Conic>> {
+    let x = u0.0 * u1.0 + u0.1 * u1.1;
+    let mut y = u0.0 * u1.1 - u0.1 * u1.0;
+    if y.abs() <= NEARLY_ZERO && x > 0.0 && ((y >= 0.0 && !ccw) || (y <= 0.0 && ccw)) {
+        return None;
+    }
+    if ccw {
+        y = -y;
+    }
+    let quadrant = if y == 0.0 {
+        2
+    } else if x == 0.0 {
+        if y > 0.0 {
+            1
+        } else {
+            3
+        }
+    } else {
+        let mut q = 0;
+        if y < 0.0 {
+            q += 2;
+        }
+        if (x < 0.0) != (y < 0.0) {
+            q += 1;
+        }
+        q
+    };
+    const QUADRANT: [(f32, f32); 9] = [
+        (1.0, 0.0),
+        (1.0, 1.0),
+        (0.0, 1.0),
+        (-1.0, 1.0),
+        (-1.0, 0.0),
+        (-1.0, -1.0),
+        (0.0, -1.0),
+        (1.0, -1.0),
+        (1.0, 0.0),
+    ];
+    let mut conics: Vec<Conic> = (0..quadrant)
+        .map(|i| {
+            (
+                [QUADRANT[2 * i], QUADRANT[2 * i + 1], QUADRANT[2 * i + 2]],
+                std::f32::consts::FRAC_1_SQRT_2,
+            )
+        })
+        .collect();
+    let last = QUADRANT[2 * quadrant];
+    let dot = last.0 * x + last.1 * y;
+    if dot < 1.0 {
+        let (ox, oy) = (last.0 + x, last.1 + y);
+        let cos_half = ((1.0 + dot) / 2.0).sqrt();
+        let len = (ox * ox + oy * oy).sqrt();
+        let k = 1.0 / cos_half / len;
+        let off = (ox * k, oy * k);
+        let tol = NEARLY_ZERO;
+        if (last.0 - off.0).abs() > tol || (last.1 - off.1).abs() > tol {
+            conics.push(([last, off, (x, y)], cos_half));
+        }
+    }
+    // Turn the arc to start at u0, and mirror it for an anticlockwise sweep.
+    let (sin, cos) = (u0.1, u0.0);
+    let flip = if ccw { -1.0 } else { 1.0 };
+    for c in &mut conics {
+        for p in &mut c.0 {
+            let (px, py) = *p;
+            *p = (cos * px - sin * py, flip * (sin * px + cos * py));
+        }
+    }
+    Some(conics)
+}
+
+/// Skia's conic to quadratics at a quarter pixel's tolerance (`SkAutoConicToQuads` with the
+/// tolerance its scan converters use, in device space): `2^n` quadratics, `n` from the
+/// Floater error bound, at most 5, by repeated halving (`SkConic::chopIntoQuadsPOW2`). Returns
+/// each quadratic's control and end points, in order.
+fn conic_quads(p: [(f32, f32); 3], w: f32) -> Vec<(f32, f32)> {
+    const MAX_POW2: u32 = 5;
+    const TOL: f32 = 0.25;
+    let finite = p.iter().all(|q| q.0.is_finite() && q.1.is_finite());
+    let pow2 = if !finite {
+        0
+    } else {
+        let a = w - 1.0;
+        let k = a / (4.0 * (2.0 + a));
+        let ex = k * (p[0].0 - 2.0 * p[1].0 + p[2].0);
+        let ey = k * (p[0].1 - 2.0 * p[1].1 + p[2].1);
+        let mut error = (ex * ex + ey * ey).sqrt();
+        let mut n = 0;
+        while n < MAX_POW2 && error > TOL {
+            error *= 0.25;
+            n += 1;
+        }
+        n
+    };
+    let mut out = Vec::with_capacity(2 << pow2);
+    subdivide_conic((p, w), pow2, &mut out);
+    if !out.iter().all(|q| q.0.is_finite() && q.1.is_finite()) {
+        // Skia pins the inner points to the control point.
+        let n = out.len();
+        for q in &mut out[..n - 1] {
+            *q = p[1];
+        }
+    }
+    out
+}
+
+/// `subdivide` of SkGeometry.cpp: halves the conic `level` times, keeping the halves' y in
+/// order (the scan converter needs it), and appends each piece's control and end points.
+fn subdivide_conic(c: Conic, level: u32, out: &mut Vec<(f32, f32)>) {
+    if level == 0 {
+        out.push(c.0[1]);
+        out.push(c.0[2]);
+        return;
+    }
+    let (mut a, mut b) = chop_conic(c);
+    let (start_y, end_y) = (c.0[0].1, c.0[2].1);
+    let between = |a: f32, b: f32, c: f32| (a - b) * (c - b) <= 0.0;
+    if between(start_y, c.0[1].1, end_y) {
+        let mid_y = a.0[2].1;
+        if !between(start_y, mid_y, end_y) {
+            let closer = if (mid_y - start_y).abs() < (mid_y - end_y).abs() {
+                start_y
+            } else {
+                end_y
+            };
+            a.0[2].1 = closer;
+            b.0[0].1 = closer;
+        }
+        if !between(start_y, a.0[1].1, a.0[2].1) {
+            a.0[1].1 = start_y;
+        }
+        if !between(b.0[0].1, b.0[1].1, end_y) {
+            b.0[1].1 = end_y;
+        }
+    }
+    subdivide_conic(a, level - 1, out);
+    subdivide_conic(b, level - 1, out);
+}
+
+/// `SkConic::chop`: the conic's two halves at t = 1/2, each of weight √((1 + w)/2).
+fn chop_conic((p, w): Conic) -> (Conic, Conic) {
+    let scale = 1.0 / (1.0 + w);
+    let t0 = (p[0].0 * scale, p[0].1 * scale);
+    let t1 = (p[1].0 * (w * scale), p[1].1 * (w * scale));
+    let t2 = (p[2].0 * scale, p[2].1 * scale);
+    let p1 = (t0.0 + t1.0, t0.1 + t1.1);
+    let p3 = (t1.0 + t2.0, t1.1 + t2.1);
+    let p2 = (
+        0.5 * t0.0 + t1.0 + 0.5 * t2.0,
+        0.5 * t0.1 + t1.1 + 0.5 * t2.1,
+    );
+    let nw = (0.5 + w * 0.5).sqrt();
+    (([p[0], p1, p2], nw), ([p2, p3, p[2]], nw))
 }
 
 /// The matrix that maps the unit circle onto the ellipse in canvas space.
