@@ -306,7 +306,8 @@ fn build_unit_arc(u0: (f32, f32), u1: (f32, f32), ccw: bool) -> Option<Vec<Conic
             *p = (cos * px - sin * py, flip * (sin * px + cos * py));
         }
     }
-    Some(conics)
+    // No conic at all (a sweep too small to leave the start): Skia draws a line to the end.
+    (!conics.is_empty()).then_some(conics)
 }
 
 /// Skia's conic to quadratics at a quarter pixel's tolerance (`SkAutoConicToQuads` with the
@@ -466,16 +467,25 @@ mod tests {
         x.translate(5.0, 5.0);
         x.arc(0.0, 0.0, 1000.0, 0.3, 5.0, false);
         let path = x.path.builder.clone().finish().unwrap();
-        // Each cubic's midpoint (de Casteljau) must be on the circle too.
+        // 4.7 rad: three quarter-turn conics and the rest, each 16 quadratics at r = 1000
+        // (Skia's bound: 0.0429 · √2 · 1000 = 60.7 px, quartered 4 times to 0.24).
         let pts = path.points();
-        assert_eq!(pts.len(), 1 + 3 * 6, "4.7 rad in six 45° cubics");
-        let mut worst = 0.0f64;
-        for w in pts.windows(4).step_by(3) {
-            let mid_x = (w[0].x + 3.0 * w[1].x + 3.0 * w[2].x + w[3].x) as f64 / 8.0;
-            let mid_y = (w[0].y + 3.0 * w[1].y + 3.0 * w[2].y + w[3].y) as f64 / 8.0;
-            let r = ((mid_x - 5.0).powi(2) + (mid_y - 5.0).powi(2)).sqrt();
-            worst = worst.max((r - 1000.0).abs());
+        assert_eq!(pts.len(), 1 + 2 * 16 * 4);
+        let (mut ends, mut mids) = (0.0f64, 0.0f64);
+        let radius = |x: f64, y: f64| ((x - 5.0).powi(2) + (y - 5.0).powi(2)).sqrt() - 1000.0;
+        for w in pts.windows(3).step_by(2) {
+            ends = ends.max(radius(w[2].x as f64, w[2].y as f64).abs());
+            // The quadratic's midpoint: inside the circle, within Skia's quarter pixel.
+            let mx = (w[0].x + 2.0 * w[1].x + w[2].x) as f64 / 4.0;
+            let my = (w[0].y + 2.0 * w[1].y + w[2].y) as f64 / 4.0;
+            let r = radius(mx, my);
+            assert!(r <= 1e-3, "a midpoint outside the circle by {r}");
+            mids = mids.max(-r);
         }
-        assert!(worst < 0.01, "radial error {worst}");
+        assert!(ends < 0.01, "an end point off the circle by {ends}");
+        assert!(
+            mids < 0.25 && mids > 0.001,
+            "midpoints inside by up to {mids}"
+        );
     }
 }

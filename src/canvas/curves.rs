@@ -268,9 +268,9 @@ mod tests {
             (last.0 - 50.0).abs() < 1e-6 && (last.1 - 10.0).abs() < 1e-6,
             "{last:?}"
         );
-        // Each cubic ends on the circle around (40, 10).
+        // Each quadratic ends on the circle around (40, 10).
         for s in &segs[2..] {
-            let PathSegment::CubicTo(_, _, c) = s else {
+            let PathSegment::QuadTo(_, c) = s else {
                 panic!("{s:?}")
             };
             let r = ((c.x as f64 - 40.0).powi(2) + (c.y as f64 - 10.0).powi(2)).sqrt();
