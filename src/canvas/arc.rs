@@ -467,10 +467,10 @@ mod tests {
         x.translate(5.0, 5.0);
         x.arc(0.0, 0.0, 1000.0, 0.3, 5.0, false);
         let path = x.path.builder.clone().finish().unwrap();
-        // 4.7 rad: three quarter-turn conics and the rest, each 16 quadratics at r = 1000
-        // (Skia's bound: 0.0429 · √2 · 1000 = 60.7 px, quartered 4 times to 0.24).
+        // 4.7 rad (269°): two quarter-turn conics and one of 89°, each 16 quadratics at
+        // r = 1000 (Skia's bound: 0.0429 · √2 · 1000 = 60.7 px, quartered 4 times to 0.24).
         let pts = path.points();
-        assert_eq!(pts.len(), 1 + 2 * 16 * 4);
+        assert_eq!(pts.len(), 1 + 2 * 16 * 3);
         let (mut ends, mut mids) = (0.0f64, 0.0f64);
         let radius = |x: f64, y: f64| ((x - 5.0).powi(2) + (y - 5.0).powi(2)).sqrt() - 1000.0;
         for w in pts.windows(3).step_by(2) {
