@@ -471,21 +471,20 @@ mod tests {
         // r = 1000 (Skia's bound: 0.0429 · √2 · 1000 = 60.7 px, quartered 4 times to 0.24).
         let pts = path.points();
         assert_eq!(pts.len(), 1 + 2 * 16 * 3);
-        let (mut ends, mut mids) = (0.0f64, 0.0f64);
+        let mut ends = 0.0f64;
         let radius = |x: f64, y: f64| ((x - 5.0).powi(2) + (y - 5.0).powi(2)).sqrt() - 1000.0;
         for w in pts.windows(3).step_by(2) {
             ends = ends.max(radius(w[2].x as f64, w[2].y as f64).abs());
-            // The quadratic's midpoint: inside the circle, within Skia's quarter pixel.
+            // The quadratic's midpoint: just outside the circle (a quadratic bulges more than
+            // the conic of weight below 1 it stands for), within Skia's quarter pixel.
             let mx = (w[0].x + 2.0 * w[1].x + w[2].x) as f64 / 4.0;
             let my = (w[0].y + 2.0 * w[1].y + w[2].y) as f64 / 4.0;
             let r = radius(mx, my);
-            assert!(r <= 1e-3, "a midpoint outside the circle by {r}");
-            mids = mids.max(-r);
+            assert!(
+                (-1e-3..0.25).contains(&r),
+                "a midpoint off the circle by {r}"
+            );
         }
         assert!(ends < 0.01, "an end point off the circle by {ends}");
-        assert!(
-            mids < 0.25 && mids > 0.001,
-            "midpoints inside by up to {mids}"
-        );
     }
 }

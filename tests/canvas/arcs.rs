@@ -13,7 +13,8 @@ fn disc(r: f64, a0: f64, a1: f64, ccw: bool) -> Context {
 }
 
 /// How far under the exact area an arc's fill may come: Skia turns each conic into quadratics
-/// within a quarter pixel, inside the circle, and so do we. For the r = 30 disc below,
+/// within a quarter pixel, and its scan converter flattens those into chords inside the curve;
+/// so do we. For the r = 30 disc below,
 /// Chromium 148 fills 2814.4 px, 0.46% under π·30², and we 2810.1, 0.61% under (measured
 /// 2026-12-18 with `x.arc(50,50,30,0,Math.PI*2);x.fill()` on a 100x100 canvas).
 const ARC_AREA_TOL: f64 = 0.009;
@@ -46,9 +47,9 @@ fn full_circle_area_and_edges() {
             worst = worst.max((got - want).abs());
         }
     }
-    // The edge is Skia's quadratics, up to 0.114 px inside the circle at r = 30 (four a
-    // quarter turn: 0.0429 · √2 · 30 = 1.82 px, quartered twice), which moves a pixel's
-    // coverage by at most that much.
+    // The edge is Skia's quadratics (four a quarter turn at r = 30: 0.0429 · √2 · 30 = 1.82
+    // px, quartered twice to 0.114), flattened into chords: off the circle by about a tenth of
+    // a pixel, which moves a pixel's coverage by at most that much.
     assert!(
         worst <= AA_TOL + 0.114,
         "worst pixel coverage error {worst}"
