@@ -363,7 +363,8 @@ impl Context {
             line.monotonic && m.b == 0.0 && m.c == 0.0 && m.a > 0.0,
         ) {
             (Some(view), true) => {
-                view.2 + max_left_reach_em() * spec.size * condense.max(1.0) * m.a + 1.0
+                // `condense` (at most 1) only narrows the glyphs, so the full size bounds it.
+                view.2 + max_left_reach_em() * spec.size * m.a + 1.0
             }
             _ => f64::INFINITY,
         };
