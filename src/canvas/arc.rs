@@ -157,20 +157,21 @@ impl PathState {
         }
         let to_device = |(ux, uy): (f32, f32)| m.apply(ux as f64, uy as f64);
         let ccw = sweep_deg <= 0.0;
-        let Some(conics) = build_unit_arc(u0, u1, ccw) else {
+        let Some((conics, count)) = build_unit_arc(u0, u1, ccw) else {
             // Too small a sweep for conics: a line to the end point.
             let e = rad(start_deg + sweep_deg);
             self.device_line_to(to_device((e.cos(), e.sin())));
             return;
         };
         self.device_line_to(to_device(conics[0].0[0]));
-        for (pts, w) in conics {
+        let mut quads = [(0.0, 0.0); MAX_QUAD_POINTS];
+        for &(pts, w) in &conics[..count] {
             let p = pts.map(|q| {
                 let (x, y) = to_device(q);
                 (x as f32, y as f32)
             });
-            let quads = conic_quads(p, w);
-            for q in quads.chunks_exact(2) {
+            let n = conic_quads(p, w, &mut quads);
+            for q in quads[..n].chunks_exact(2) {
                 let f = |(x, y): (f32, f32)| (x as f64, y as f64);
                 self.device_quad_to(f(q[0]), f(q[1]));
             }
@@ -215,8 +216,8 @@ impl PathState {
     }
 }
 
-/// Skia's `SK_ScalarNearlyZero`.
-const NEARLY_ZERO: f32 = 1.0 / 4096.0;
+/// Skia's `SK_ScalarNearlyZero` (also `arcTo`'s collinearity test in [`super::curves`]).
+pub(super) const NEARLY_ZERO: f32 = 1.0 / 4096.0;
 
 /// `SkScalarNearlyEqual`.
 fn nearly_equal(a: f32, b: f32) -> bool {
@@ -235,10 +236,18 @@ fn snap_to_zero(v: f32) -> f32 {
 /// A rational quadratic (conic): its three points and weight.
 type Conic = ([(f32, f32); 3], f32);
 
+/// The most conics of one arc: four quarter turns and what is left (`kMaxConicsForArc`).
+const MAX_CONICS: usize = 5;
+
 /// `SkConic::BuildUnitArc`: the conics of the unit-circle arc from the unit vector `u0` to
 /// `u1`, clockwise on screen unless `ccw`: one per whole quarter turn (weight √2/2), then one
-/// for what is left. `None` when the vectors (nearly) coincide in the drawing direction.
-fn build_unit_arc(u0: (f32, f32), u1: (f32, f32), ccw: bool) -> Option<Vec<Conic>> {
+/// for what is left, with how many there are. `None` when the vectors (nearly) coincide in
+/// the drawing direction, or no conic is left.
+fn build_unit_arc(
+    u0: (f32, f32),
+    u1: (f32, f32),
+    ccw: bool,
+) -> Option<([Conic; MAX_CONICS], usize)> {
     let x = u0.0 * u1.0 + u0.1 * u1.1;
     let mut y = u0.0 * u1.1 - u0.1 * u1.0;
     if y.abs() <= NEARLY_ZERO && x > 0.0 && ((y >= 0.0 && !ccw) || (y <= 0.0 && ccw)) {
@@ -276,14 +285,14 @@ fn build_unit_arc(u0: (f32, f32), u1: (f32, f32), ccw: bool) -> Option<Vec<Conic
         (1.0, -1.0),
         (1.0, 0.0),
     ];
-    let mut conics: Vec<Conic> = (0..quadrant)
-        .map(|i| {
-            (
-                [QUADRANT[2 * i], QUADRANT[2 * i + 1], QUADRANT[2 * i + 2]],
-                std::f32::consts::FRAC_1_SQRT_2,
-            )
-        })
-        .collect();
+    let mut conics = [([(0.0, 0.0); 3], 0.0); MAX_CONICS];
+    for (i, c) in conics.iter_mut().enumerate().take(quadrant) {
+        *c = (
+            [QUADRANT[2 * i], QUADRANT[2 * i + 1], QUADRANT[2 * i + 2]],
+            std::f32::consts::FRAC_1_SQRT_2,
+        );
+    }
+    let mut count = quadrant;
     let last = QUADRANT[2 * quadrant];
     let dot = last.0 * x + last.1 * y;
     if dot < 1.0 {
@@ -294,27 +303,31 @@ fn build_unit_arc(u0: (f32, f32), u1: (f32, f32), ccw: bool) -> Option<Vec<Conic
         let off = (ox * k, oy * k);
         let tol = NEARLY_ZERO;
         if (last.0 - off.0).abs() > tol || (last.1 - off.1).abs() > tol {
-            conics.push(([last, off, (x, y)], cos_half));
+            conics[count] = ([last, off, (x, y)], cos_half);
+            count += 1;
         }
     }
     // Turn the arc to start at u0, and mirror it for an anticlockwise sweep.
     let (sin, cos) = (u0.1, u0.0);
     let flip = if ccw { -1.0 } else { 1.0 };
-    for c in &mut conics {
+    for c in &mut conics[..count] {
         for p in &mut c.0 {
             let (px, py) = *p;
             *p = (cos * px - sin * py, flip * (sin * px + cos * py));
         }
     }
     // No conic at all (a sweep too small to leave the start): Skia draws a line to the end.
-    (!conics.is_empty()).then_some(conics)
+    (count > 0).then_some((conics, count))
 }
+
+/// The most points [`conic_quads`] gives: 2^5 quadratics, a control and an end point each.
+const MAX_QUAD_POINTS: usize = 2 << 5;
 
 /// Skia's conic to quadratics at a quarter pixel's tolerance (`SkAutoConicToQuads` with the
 /// tolerance its scan converters use, in device space): `2^n` quadratics, `n` from the
-/// Floater error bound, at most 5, by repeated halving (`SkConic::chopIntoQuadsPOW2`). Returns
-/// each quadratic's control and end points, in order.
-fn conic_quads(p: [(f32, f32); 3], w: f32) -> Vec<(f32, f32)> {
+/// Floater error bound, at most 5, by repeated halving (`SkConic::chopIntoQuadsPOW2`). Writes
+/// each quadratic's control and end points into `out`, in order, and returns how many.
+fn conic_quads(p: [(f32, f32); 3], w: f32, out: &mut [(f32, f32); MAX_QUAD_POINTS]) -> usize {
     const MAX_POW2: u32 = 5;
     const TOL: f32 = 0.25;
     let finite = p.iter().all(|q| q.0.is_finite() && q.1.is_finite());
@@ -333,25 +346,24 @@ fn conic_quads(p: [(f32, f32); 3], w: f32) -> Vec<(f32, f32)> {
         }
         n
     };
-    let mut out = Vec::with_capacity(2 << pow2);
-    subdivide_conic((p, w), pow2, &mut out);
-    if !out.iter().all(|q| q.0.is_finite() && q.1.is_finite()) {
+    let n = subdivide_conic((p, w), pow2, out, 0);
+    if !out[..n].iter().all(|q| q.0.is_finite() && q.1.is_finite()) {
         // Skia pins the inner points to the control point.
-        let n = out.len();
         for q in &mut out[..n - 1] {
             *q = p[1];
         }
     }
-    out
+    n
 }
 
 /// `subdivide` of SkGeometry.cpp: halves the conic `level` times, keeping the halves' y in
-/// order (the scan converter needs it), and appends each piece's control and end points.
-fn subdivide_conic(c: Conic, level: u32, out: &mut Vec<(f32, f32)>) {
+/// order (the scan converter needs it), and writes each piece's control and end points into
+/// `out` from `at`; returns where it stopped.
+fn subdivide_conic(c: Conic, level: u32, out: &mut [(f32, f32)], at: usize) -> usize {
     if level == 0 {
-        out.push(c.0[1]);
-        out.push(c.0[2]);
-        return;
+        out[at] = c.0[1];
+        out[at + 1] = c.0[2];
+        return at + 2;
     }
     let (mut a, mut b) = chop_conic(c);
     let (start_y, end_y) = (c.0[0].1, c.0[2].1);
@@ -374,8 +386,8 @@ fn subdivide_conic(c: Conic, level: u32, out: &mut Vec<(f32, f32)>) {
             b.0[1].1 = end_y;
         }
     }
-    subdivide_conic(a, level - 1, out);
-    subdivide_conic(b, level - 1, out);
+    let at = subdivide_conic(a, level - 1, out, at);
+    subdivide_conic(b, level - 1, out, at)
 }
 
 /// `SkConic::chop`: the conic's two halves at t = 1/2, each of weight √((1 + w)/2).

@@ -18,7 +18,7 @@ use super::state::Matrix;
 use super::{finite, Context};
 
 /// Skia's `SK_ScalarNearlyZero`: below this sine the three points of `arcTo` are collinear.
-const NEARLY_ZERO: f64 = 1.0 / 4096.0;
+const NEARLY_ZERO: f64 = super::arc::NEARLY_ZERO as f64;
 
 /// A corner radius of `roundRect`: horizontal and vertical.
 pub type Radius = (f64, f64);
