@@ -135,77 +135,79 @@ pub(crate) fn layout(text: &str, spec: &FontSpec) -> Line {
     }
 }
 
-/// A memoised character: it, its face and glyph, the glyph's advance and the face's px per unit.
-type CharEntry = (char, FaceRef, GlyphId, f64, f64);
+/// A direct-mapped memo of `N` slots: a key's hash picks its one slot, which holds the last
+/// key seen there and its value. Long text repeats its characters, pairs and glyphs, and a
+/// compare costs far less than the font look-up it saves (a text of ten million characters
+/// took 4 s of cmap and GPOS look-ups). A value is the look-up's own, so what is drawn is the
+/// same.
+struct DirectMemo<K, V, const N: usize> {
+    slots: [Option<(K, V)>; N],
+}
 
-/// Direct-mapped memos of one [`layout`]: a character's face, glyph, advance (font units) and
-/// px per unit, and a glyph pair's kerning. Long text repeats its characters and pairs, and a
-/// memo's compare costs far less than the cmap and GPOS look-ups it saves (a text of ten
-/// million characters took 4 s of them). The values are those of the look-ups, so the
-/// layout is the same.
+impl<K: Copy + PartialEq, V: Copy, const N: usize> DirectMemo<K, V, N> {
+    fn new() -> Self {
+        DirectMemo { slots: [None; N] }
+    }
+
+    /// The value of `key` (whose hash is `hash`), from `look_up` the first time it is seen.
+    fn get(&mut self, key: K, hash: usize, look_up: impl FnOnce() -> V) -> V {
+        let slot = &mut self.slots[hash % N];
+        match *slot {
+            Some((k, v)) if k == key => v,
+            _ => {
+                let v = look_up();
+                *slot = Some((key, v));
+                v
+            }
+        }
+    }
+}
+
+/// The memos of one [`layout`]: a character's face, glyph, advance (font units) and px per
+/// unit, and a glyph pair's kerning.
 struct Memo {
-    chars: [Option<CharEntry>; 128],
-    pairs: [Option<(FaceId, GlyphId, GlyphId, f64)>; 256],
+    chars: DirectMemo<char, (FaceRef, GlyphId, f64, f64), 128>,
+    pairs: DirectMemo<(FaceId, GlyphId, GlyphId), f64, 256>,
 }
 
 impl Memo {
     fn new() -> Memo {
         Memo {
-            chars: [None; 128],
-            pairs: [None; 256],
+            chars: DirectMemo::new(),
+            pairs: DirectMemo::new(),
         }
     }
 
     fn glyph(&mut self, primary: FaceRef, c: char, size: f64) -> (FaceRef, GlyphId, f64, f64) {
-        let slot = &mut self.chars[c as usize % 128];
-        if let Some((k, face, glyph, advance, scale)) = *slot {
-            if k == c {
-                return (face, glyph, advance, scale);
-            }
-        }
-        let (face, glyph) = face_for(primary, c);
-        let loaded = face.id.face();
-        let (advance, scale) = (loaded.advance(glyph), size / loaded.upem());
-        *slot = Some((c, face, glyph, advance, scale));
-        (face, glyph, advance, scale)
+        self.chars.get(c, c as usize, || {
+            let (face, glyph) = face_for(primary, c);
+            let loaded = face.id.face();
+            (face, glyph, loaded.advance(glyph), size / loaded.upem())
+        })
     }
 
     fn kerning(&mut self, id: FaceId, left: GlyphId, right: GlyphId) -> f64 {
-        let slot = &mut self.pairs
-            [((left.0 as usize * 31 + right.0 as usize) ^ ((id as usize) << 5)) % 256];
-        if let Some((i, l, r, k)) = *slot {
-            if (i, l, r) == (id, left, right) {
-                return k;
-            }
-        }
-        let k = id.face().kerning(left, right);
-        *slot = Some((id, left, right, k));
-        k
+        let hash = (left.0 as usize * 31 + right.0 as usize) ^ ((id as usize) << 5);
+        self.pairs
+            .get((id, left, right), hash, || id.face().kerning(left, right))
     }
 }
 
-/// Glyph bounds, direct-mapped by face and glyph: long text repeats its glyphs, and a bound
-/// can cost an outline walk (ttf-parser finds a `glyf` bound by outlining the glyph).
-pub(crate) struct GlyphBoxes {
-    slots: [Option<(FaceId, GlyphId, Option<ttf_parser::Rect>)>; 256],
-}
+/// Glyph bounds, memoised by face and glyph ([`DirectMemo`]): a bound can cost an outline
+/// walk (ttf-parser finds a `glyf` bound by outlining the glyph).
+pub(crate) struct GlyphBoxes(DirectMemo<(FaceId, GlyphId), Option<ttf_parser::Rect>, 256>);
 
 impl GlyphBoxes {
     pub(crate) fn new() -> GlyphBoxes {
-        GlyphBoxes { slots: [None; 256] }
+        GlyphBoxes(DirectMemo::new())
     }
 
     /// `face.glyph_bounding_box(glyph)`, remembered.
     pub(crate) fn get(&mut self, id: FaceId, glyph: GlyphId) -> Option<ttf_parser::Rect> {
-        let slot = &mut self.slots[(glyph.0 as usize ^ ((id as usize) << 5)) % 256];
-        match *slot {
-            Some((i, g, b)) if (i, g) == (id, glyph) => b,
-            _ => {
-                let b = id.face().face.glyph_bounding_box(glyph);
-                *slot = Some((id, glyph, b));
-                b
-            }
-        }
+        let hash = glyph.0 as usize ^ ((id as usize) << 5);
+        self.0.get((id, glyph), hash, || {
+            id.face().face.glyph_bounding_box(glyph)
+        })
     }
 }
 
