@@ -18,7 +18,8 @@ pub struct Args {
     pub command: Option<Command>,
     /// Whose Math to reproduce: S, C, T, Math.* and the ports' trigonometry, bit for bit.
     ///
-    /// chromium (the default, what most visitors use), firefox or node20. Applies to run,
+    /// chromium (the default: today's Chromium, what most visitors use), chromium148 (an older
+    /// build), firefox or node20. Applies to run,
     /// capture, corpus, verify and the photon tools. See docs/browsers.md.
     #[arg(long, global = true, value_name = "ENGINE", default_value = "chromium")]
     pub browser: Browser,
@@ -31,10 +32,11 @@ pub struct Browser(pub dweet::MathProfile);
 
 impl clap::ValueEnum for Browser {
     fn value_variants<'a>() -> &'a [Self] {
-        const ALL: [Browser; 3] = [
+        const ALL: [Browser; 4] = [
             Browser(dweet::MathProfile::ALL[0]),
             Browser(dweet::MathProfile::ALL[1]),
             Browser(dweet::MathProfile::ALL[2]),
+            Browser(dweet::MathProfile::ALL[3]),
         ];
         &ALL
     }

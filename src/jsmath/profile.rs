@@ -4,24 +4,28 @@
 //! engine's `Math.*` (bound per engine at its start) and the ports' `S`, `C`, `T` (which read the
 //! thread's [`MathProfile::current`]).
 //!
-//! What each profile computes, measured on this project's Linux machine (x86-64, glibc 2.36,
-//! Debian's Chromium 148.0.7778.167, Firefox ESR 140.0, Node v20.20.2) by
-//! `node tests/harness/browser/math.mjs` and checked by `tests/browser/math.rs` against the real
-//! engines:
+//! What each profile computes, measured on this project's Linux machines (x86-64, glibc 2.36,
+//! Node v20.20.2) by `node tests/harness/browser/math.mjs` and checked by `tests/browser/math.rs`
+//! against the real engines:
+//! - [`MathProfile::Chromium`] (Debian's Chromium 156.0.8078.159, checked 2026-12-23): the host
+//!   C library for every function but three. On Linux with glibc that is Chromium's own libm,
+//!   bit for bit, whichever build (FMA or not) glibc picks for the CPU, since Chromium calls the
+//!   same library in its own process. The three: `cbrt` (correctly rounded, as CORE-MATH's port
+//!   in the `libm` crate is), `hypot` (V8's) and `sqrt` (IEEE, everywhere). On macOS, Windows
+//!   or musl the host's libm is another one, and these functions follow it, not Chromium.
+//! - [`MathProfile::Chromium148`] (Debian's Chromium 148.0.7778.167, checked 2026-12-17, the
+//!   build some machines here carry): Node 20's functions except `sin` and `cos` (V8's copy of
+//!   glibc's generic C code, built without FMA), `pow` (the C library's, with ECMAScript's NaN
+//!   for (±1) ** ±∞ and ** NaN) and `tanh` (the C library's). On an x86-64 CPU with FMA, glibc
+//!   2.36 picks its FMA build of `sin`/`cos`, which differs from that Chromium's on about 0.06%
+//!   of arguments (51 of 80 000).
 //! - [`MathProfile::Node20`]: V8 11.3's fdlibm port for everything ([`super::sin`] ...
 //!   [`super::pow`], [`super::fdlibm`], and the `libm` crate where musl kept fdlibm's code), and
 //!   V8's `Math.hypot` (scaled, Kahan-summed). Pure Rust: the same bits on every platform.
-//! - [`MathProfile::Chromium`]: Node 20's functions except `sin` and `cos` (V8's copy of glibc's
-//!   generic C code, built without FMA), `pow` (the C library's, with ECMAScript's NaN for
-//!   (±1) ** ±∞ and ** NaN) and `tanh` (the C library's). Those four call the host's C library:
-//!   on Linux with glibc that is what Chromium calls or copies; on an x86-64 CPU with FMA, glibc
-//!   2.36 picks its FMA build of `sin`/`cos`, which differs from Chromium's on about 0.06% of
-//!   arguments (51 of 80 000 here); elsewhere (macOS, Windows, musl) the host's libm is another
-//!   one and these four functions follow it, not Chromium.
-//! - [`MathProfile::Firefox`]: fdlibm as FreeBSD's msun carries it: `sin`, `cos`, `tan` and
-//!   `log10` from the `libm` crate (musl's msun port), `pow` as SpiderMonkey's `ecmaPow`
-//!   (repeated squaring for whole exponents, `sqrt` for ±½, else the C library's `pow`),
-//!   `hypot` as SpiderMonkey's, and Node 20's functions for the rest.
+//! - [`MathProfile::Firefox`] (Firefox ESR 140 and 153): fdlibm as FreeBSD's msun carries it:
+//!   `sin`, `cos`, `tan` and `log10` from the `libm` crate (musl's msun port), `pow` as
+//!   SpiderMonkey's `ecmaPow` (repeated squaring for whole exponents, `sqrt` for ±½, else the C
+//!   library's `pow`), `hypot` as SpiderMonkey's, and Node 20's functions for the rest.
 //!
 //! The choice is a plain value: the runner and the JavaScript engine read it when they start, and
 //! a profile never changes what a dweet draws in the middle of a run.
@@ -33,9 +37,11 @@ use std::str::FromStr;
 /// Whose `Math` to reproduce.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum MathProfile {
-    /// Today's Chromium (Debian's 148 on Linux): the default, since most visitors use it.
+    /// Today's Chromium (Debian's 156 on Linux): the default, since most visitors use it.
     #[default]
     Chromium,
+    /// Debian's Chromium 148, whose V8 still carried fdlibm for most functions.
+    Chromium148,
     /// Firefox ESR (140 on Linux).
     Firefox,
     /// Node 20's V8 (11.3): fdlibm throughout, the same bits on every platform.
@@ -52,58 +58,59 @@ thread_local! {
     static CURRENT: Cell<MathProfile> = const { Cell::new(MathProfile::Chromium) };
 }
 
-/// The host C library's functions where a profile reproduces them (glibc on Linux).
-#[allow(clippy::missing_docs_in_private_items)]
+/// The host C library's functions where a profile reproduces them (glibc on Linux; elsewhere
+/// the platform's libm through Rust's std, what a browser there would call).
 mod host {
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    mod c {
-        extern "C" {
-            pub fn sin(x: f64) -> f64;
-            pub fn cos(x: f64) -> f64;
-            pub fn tanh(x: f64) -> f64;
-            pub fn pow(x: f64, y: f64) -> f64;
-        }
+    /// `host!(name => std fallback, ...)`: for each, the C library's one-argument `name`.
+    macro_rules! host {
+        ($($name:ident => $std:path),* $(,)?) => {
+            #[cfg(all(target_os = "linux", target_env = "gnu"))]
+            mod c {
+                extern "C" {
+                    $(pub fn $name(x: f64) -> f64;)*
+                    pub fn pow(x: f64, y: f64) -> f64;
+                    pub fn atan2(y: f64, x: f64) -> f64;
+                }
+            }
+            $(
+                #[doc = concat!("The C library's `", stringify!($name), "`.")]
+                #[inline]
+                pub fn $name(x: f64) -> f64 {
+                    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+                    // SAFETY: glibc's libm functions are pure functions of their arguments.
+                    return unsafe { c::$name(x) };
+                    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+                    return $std(x);
+                }
+            )*
+        };
     }
-    /// The C library's `sin`.
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    pub fn sin(x: f64) -> f64 {
-        // SAFETY: glibc's sin is a pure function of its argument.
-        unsafe { c::sin(x) }
-    }
-    /// The C library's `cos`.
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    pub fn cos(x: f64) -> f64 {
-        // SAFETY: as sin.
-        unsafe { c::cos(x) }
-    }
-    /// The C library's `tanh`.
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    pub fn tanh(x: f64) -> f64 {
-        // SAFETY: as sin.
-        unsafe { c::tanh(x) }
-    }
+    host!(
+        sin => f64::sin, cos => f64::cos, tan => f64::tan, exp => f64::exp, log => f64::ln,
+        atan => f64::atan, asin => f64::asin, acos => f64::acos, sinh => f64::sinh,
+        cosh => f64::cosh, tanh => f64::tanh, asinh => f64::asinh, acosh => f64::acosh,
+        atanh => f64::atanh, log2 => f64::log2, log10 => f64::log10, expm1 => f64::exp_m1,
+        log1p => f64::ln_1p,
+    );
+
     /// The C library's `pow`.
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[inline]
     pub fn pow(x: f64, y: f64) -> f64 {
-        // SAFETY: as sin.
-        unsafe { c::pow(x, y) }
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        // SAFETY: as the functions above.
+        return unsafe { c::pow(x, y) };
+        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+        return x.powf(y);
     }
-    // Elsewhere: the platform's libm through Rust's std (what a browser there would call).
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    pub fn sin(x: f64) -> f64 {
-        x.sin()
-    }
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    pub fn cos(x: f64) -> f64 {
-        x.cos()
-    }
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    pub fn tanh(x: f64) -> f64 {
-        x.tanh()
-    }
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    pub fn pow(x: f64, y: f64) -> f64 {
-        x.powf(y)
+
+    /// The C library's `atan2(y, x)`.
+    #[inline]
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        // SAFETY: as the functions above.
+        return unsafe { c::atan2(y, x) };
+        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+        return y.atan2(x);
     }
 }
 
@@ -321,16 +328,18 @@ fn firefox_hypot(v: &[f64]) -> f64 {
 
 impl MathProfile {
     /// Every profile, the default first.
-    pub const ALL: [MathProfile; 3] = [
+    pub const ALL: [MathProfile; 4] = [
         MathProfile::Chromium,
+        MathProfile::Chromium148,
         MathProfile::Firefox,
         MathProfile::Node20,
     ];
 
-    /// The name a setting uses: `chromium`, `firefox`, `node20`.
+    /// The name a setting uses: `chromium`, `chromium148`, `firefox`, `node20`.
     pub fn name(self) -> &'static str {
         match self {
             MathProfile::Chromium => "chromium",
+            MathProfile::Chromium148 => "chromium148",
             MathProfile::Firefox => "firefox",
             MathProfile::Node20 => "node20",
         }
@@ -339,8 +348,9 @@ impl MathProfile {
     /// One line on what the profile reproduces.
     pub fn description(self) -> &'static str {
         match self {
-            MathProfile::Chromium => "Chromium 148's Math (Linux): fdlibm, with glibc's sin, cos, pow and tanh (the default)",
-            MathProfile::Firefox => "Firefox 140's Math (Linux): msun's fdlibm, SpiderMonkey's pow and hypot",
+            MathProfile::Chromium => "Chromium 156's Math (Linux): the C library's (glibc), a correctly rounded cbrt (the default)",
+            MathProfile::Chromium148 => "Chromium 148's Math (Linux): fdlibm, with glibc's sin, cos, pow and tanh",
+            MathProfile::Firefox => "Firefox 140 and 153's Math (Linux): msun's fdlibm, SpiderMonkey's pow and hypot",
             MathProfile::Node20 => "Node 20's V8 (11.3): fdlibm throughout, the same bits on every platform",
         }
     }
@@ -377,7 +387,7 @@ impl MathProfile {
     #[inline]
     pub fn sin(self, x: f64) -> f64 {
         match self {
-            MathProfile::Chromium => host::sin(x),
+            MathProfile::Chromium | MathProfile::Chromium148 => host::sin(x),
             MathProfile::Firefox => libm::sin(x),
             MathProfile::Node20 => super::sin(x),
         }
@@ -387,7 +397,7 @@ impl MathProfile {
     #[inline]
     pub fn cos(self, x: f64) -> f64 {
         match self {
-            MathProfile::Chromium => host::cos(x),
+            MathProfile::Chromium | MathProfile::Chromium148 => host::cos(x),
             MathProfile::Firefox => libm::cos(x),
             MathProfile::Node20 => super::cos(x),
         }
@@ -397,6 +407,7 @@ impl MathProfile {
     #[inline]
     pub fn tan(self, x: f64) -> f64 {
         match self {
+            MathProfile::Chromium => host::tan(x),
             MathProfile::Firefox => libm::tan(x),
             _ => super::tan(x),
         }
@@ -405,7 +416,7 @@ impl MathProfile {
     /// `Math.pow` and `**`.
     pub fn pow(self, x: f64, y: f64) -> f64 {
         match self {
-            MathProfile::Chromium => ecma_pow(x, y, host::pow),
+            MathProfile::Chromium | MathProfile::Chromium148 => ecma_pow(x, y, host::pow),
             MathProfile::Firefox => firefox_pow(x, y),
             MathProfile::Node20 => super::pow(x, y),
         }
@@ -413,7 +424,10 @@ impl MathProfile {
 
     /// `Math.atan2(y, x)`.
     pub fn atan2(self, y: f64, x: f64) -> f64 {
-        libm::atan2(y, x)
+        match self {
+            MathProfile::Chromium => host::atan2(y, x),
+            _ => libm::atan2(y, x),
+        }
     }
 
     /// `Math.hypot` of any number of (already converted) arguments.
@@ -427,7 +441,7 @@ impl MathProfile {
     /// `Math.tanh`.
     pub fn tanh(self, x: f64) -> f64 {
         match self {
-            MathProfile::Chromium => host::tanh(x),
+            MathProfile::Chromium | MathProfile::Chromium148 => host::tanh(x),
             _ => super::fdlibm::tanh(x),
         }
     }
@@ -435,6 +449,7 @@ impl MathProfile {
     /// `Math.log10`.
     pub fn log10(self, x: f64) -> f64 {
         match self {
+            MathProfile::Chromium => host::log10(x),
             MathProfile::Firefox => libm::log10(x),
             _ => super::fdlibm::log10(x),
         }
@@ -443,10 +458,32 @@ impl MathProfile {
     /// The one-argument function `name` (one of [`UNARY`]) of this profile.
     pub fn unary(self, name: &str) -> Option<fn(f64) -> f64> {
         use super::fdlibm as f;
+        use MathProfile::{Chromium, Chromium148};
         Some(match (self, name) {
-            (MathProfile::Chromium, "sin") => host::sin,
-            (MathProfile::Chromium, "cos") => host::cos,
-            (MathProfile::Chromium, "tanh") => host::tanh,
+            (Chromium, "sin") => host::sin,
+            (Chromium, "cos") => host::cos,
+            (Chromium, "tan") => host::tan,
+            (Chromium, "exp") => host::exp,
+            (Chromium, "log") => host::log,
+            (Chromium, "atan") => host::atan,
+            (Chromium, "asin") => host::asin,
+            (Chromium, "acos") => host::acos,
+            (Chromium, "sinh") => host::sinh,
+            (Chromium, "cosh") => host::cosh,
+            (Chromium, "tanh") => host::tanh,
+            (Chromium, "asinh") => host::asinh,
+            (Chromium, "acosh") => host::acosh,
+            (Chromium, "atanh") => host::atanh,
+            (Chromium, "log2") => host::log2,
+            (Chromium, "log10") => host::log10,
+            (Chromium, "expm1") => host::expm1,
+            (Chromium, "log1p") => host::log1p,
+            // Chromium 156's cbrt is correctly rounded (0 of 40 039 differ), as is CORE-MATH's,
+            // which the libm crate ports.
+            (Chromium, "cbrt") => libm::cbrt,
+            (Chromium148, "sin") => host::sin,
+            (Chromium148, "cos") => host::cos,
+            (Chromium148, "tanh") => host::tanh,
             (MathProfile::Firefox, "sin") => libm::sin,
             (MathProfile::Firefox, "cos") => libm::cos,
             (MathProfile::Firefox, "tan") => libm::tan,
@@ -526,7 +563,7 @@ mod tests {
         let e = "safari".parse::<MathProfile>().unwrap_err().to_string();
         assert_eq!(
             e,
-            "unknown browser profile \"safari\"; valid: chromium, firefox, node20"
+            "unknown browser profile \"safari\"; valid: chromium, chromium148, firefox, node20"
         );
     }
 

@@ -34,12 +34,30 @@ use anyhow::{Context as _, Result};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
+/// The camera table of `scene`: marched with the dweet's bitwise solid test in its own scene,
+/// from the boxes' planes in a scaled one (the same cells, tested in `camera`).
+fn build_table(scene: &Scene) -> CameraTable {
+    if scene.is_dweet() {
+        camera::build(scene, solid_js)
+    } else {
+        camera::build_from_boxes(scene)
+    }
+}
+
 /// The photon dweet: its scene, camera table, map and photon state.
 #[derive(Debug)]
 pub struct PhotonDweet {
     cfg: Config,
     scene: Scene,
-    table: CameraTable,
+    /// The pixel → cell table, 16 bytes a pixel (30 MB at scale 15). Beside a full map the
+    /// pixel pass reads the cells through it, so it is kept. Beside a visible map the pixels
+    /// read the map's own slots, so the table is dropped once the map is built, and
+    /// [`PhotonDweet::table`] builds it again (the same table: the scene never changes) only
+    /// if someone asks for it.
+    table: std::sync::OnceLock<CameraTable>,
+    /// The table's size (the canvas the pixel pass writes): pixels per row, and rows.
+    width: u32,
+    rows: u32,
     map: Box<dyn CellMap>,
     /// Why the map is not a dense grid or a visible map, if it is not.
     pub map_note: Option<String>,
@@ -88,13 +106,8 @@ impl PhotonDweet {
             .num_threads(cfg.threads)
             .build()
             .context("building the thread pool")?;
-        let table = pool.install(|| {
-            if scene.is_dweet() {
-                camera::build(&scene, solid_js)
-            } else {
-                camera::build_from_boxes(&scene)
-            }
-        });
+        let table = pool.install(|| build_table(&scene));
+        let (width, rows) = (table.width, table.rows);
         let (map, map_note): (Box<dyn CellMap>, _) = if cfg.full_map() {
             let (lo, hi) = scene.key_bounds(cfg.rattles as f64 + 2.0);
             map::for_bounds(lo, hi)
@@ -106,10 +119,16 @@ impl PhotonDweet {
         } else {
             error::HalfSplit::new(&table)
         };
+        let kept = std::sync::OnceLock::new();
+        if map.as_visible().is_none() {
+            let _ = kept.set(table);
+        }
         Ok(PhotonDweet {
             cfg,
             scene,
-            table,
+            table: kept,
+            width,
+            rows,
             map,
             notes: map_note.iter().cloned().collect(),
             map_note,
@@ -145,9 +164,17 @@ impl PhotonDweet {
         self.map.as_ref()
     }
 
-    /// The pixel → cell table.
+    /// The pixel → cell table. Beside a visible map it is not kept, and the first call builds
+    /// it again (tens of milliseconds at scale 15).
     pub fn table(&self) -> &CameraTable {
-        &self.table
+        self.table
+            .get_or_init(|| self.pool.install(|| build_table(&self.scene)))
+    }
+
+    /// True while the camera table is held in memory (always beside a full map; beside a
+    /// visible map, only after [`PhotonDweet::table`] was asked for).
+    pub fn holds_table(&self) -> bool {
+        self.table.get().is_some()
     }
 
     /// Photons emitted so far.
@@ -353,14 +380,20 @@ impl PhotonDweet {
     /// the canvas's own `fillRect` (the rects do not feed back into the photons, so drawing
     /// them after the loop gives the JavaScript's canvas).
     fn frame_js(&mut self, t: f64, x: &mut Context) {
-        let w = self.table.width;
-        self.heights.resize(self.table.cells.len(), f64::NAN);
-        for i in (0..self.table.cells.len() as u32).rev() {
+        // Held aside while the photons are traced (they borrow the dweet mutably), then put back.
+        let table = match self.table.take() {
+            Some(table) => table,
+            None => build_table(&self.scene),
+        };
+        let w = table.width;
+        self.heights.resize(table.cells.len(), f64::NAN);
+        for i in (0..table.cells.len() as u32).rev() {
             self.trace_replay_with(1, solid_js_fast);
-            let count = self.table.cells[i as usize].map_or(0, |c| self.map.get(c));
+            let count = table.cells[i as usize].map_or(0, |c| self.map.get(c));
             self.heights[i as usize] = tone::js_height(count, t);
         }
-        for i in (0..self.table.cells.len() as u32).rev() {
+        let _ = self.table.set(table);
+        for i in (0..self.heights.len() as u32).rev() {
             let v = self.heights[i as usize];
             x.fill_rect((i % w) as f64, (i / w) as f64, 1.0, v);
         }
@@ -386,8 +419,8 @@ impl PhotonDweet {
     /// (`scratch`), so the pixels gather bytes, not counts: a quarter of the memory, which at
     /// scale 15 fits the core's cache where the counts do not.
     fn draw(&self, x: &mut Context) {
-        let w = self.table.width as usize;
-        let rows = self.table.rows as usize;
+        let w = self.width as usize;
+        let rows = self.rows as usize;
         let alpha = AlphaTable::new(&self.cfg.tone, self.emitted, self.scene.scale);
         let px = x.pixels_mut();
         let n = (w * rows).min(px.len()) / w.max(1) * w;
@@ -429,9 +462,9 @@ impl PhotonDweet {
                 });
             }
             None => {
-                let map = self.map.as_ref();
+                let (map, cells) = (self.map.as_ref(), &self.table().cells);
                 px.par_chunks_mut(chunk).enumerate().for_each(|(k, part)| {
-                    for (p, cell) in part.iter_mut().zip(&self.table.cells[k * chunk..]) {
+                    for (p, cell) in part.iter_mut().zip(&cells[k * chunk..]) {
                         *p = shades[alpha_of(cell.map_or(0, |c| map.get(c))) as usize];
                     }
                 });
@@ -498,7 +531,7 @@ impl Dweet for PhotonDweet {
             self.chains.reset();
         }
         self.replay.t = t;
-        if x.canvas_width() != self.table.width {
+        if x.canvas_width() != self.width {
             return; // someone else resized the canvas: nothing to draw into
         }
         let before = self.emitted;

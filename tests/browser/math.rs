@@ -7,11 +7,14 @@
 //! (the photon dweet's PRNG input, small and large angles, 0..4, mapped into each domain) plus
 //! special values (±0, ±∞, NaN, subnormals, huge, the edges of exp's range).
 //!
-//! Chromium's `sin` and `cos` are glibc's generic build (V8's copy, compiled without FMA); glibc
-//! on a CPU with FMA picks its FMA build, which differs in the last bit on about 0.06% of
-//! arguments, so they are checked in a child process run with
-//! `GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA`, the setting under which the chromium profile gives
-//! Chromium's sin and cos on such a CPU (docs/browsers.md).
+//! Two Chromium builds are met on this project's machines, and the chromium engine is checked
+//! against the profile of the one installed ([`chromium_profile`]): Chromium 156 (the
+//! `chromium` profile, the host C library's functions, called in its own process as in ours)
+//! or Chromium 148 (`chromium148`). Chromium 148's `sin` and `cos` are glibc's generic build
+//! (V8's copy, compiled without FMA); glibc on a CPU with FMA picks its FMA build, which
+//! differs in the last bit on about 0.06% of arguments, so under 148 they are checked in a
+//! child process run with `GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA`, the setting under which the
+//! profile gives that Chromium's sin and cos on such a CPU (docs/browsers.md).
 
 use crate::browser;
 use dweet::js::{JsDweet, JsOptions};
@@ -91,15 +94,54 @@ fn rust(p: MathProfile, name: &str, a: &[f64]) -> f64 {
 /// The engine each profile reproduces, as math.mjs names it.
 fn engine_of(p: MathProfile) -> &'static str {
     match p {
-        MathProfile::Chromium => "chromium",
+        MathProfile::Chromium | MathProfile::Chromium148 => "chromium",
         MathProfile::Firefox => "firefox",
         MathProfile::Node20 => "node",
     }
 }
 
+/// The chromium profile that reproduces the installed Chromium, from the version math.mjs
+/// printed ("chromium 156.0.8078.159"): `chromium148` before 156, else `chromium`.
+fn chromium_profile(d: &serde_json::Value) -> Option<MathProfile> {
+    let v = d["versions"]["chromium"].as_str()?;
+    let major: u32 = v
+        .split(|c: char| !c.is_ascii_digit())
+        .find(|s| !s.is_empty())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no version number in {v:?}"));
+    Some(if major < 156 {
+        MathProfile::Chromium148
+    } else {
+        MathProfile::Chromium
+    })
+}
+
+/// True when `p`'s engine is here to check it against: Node always, a browser when math.mjs
+/// ran it, and of the two chromium profiles only the installed build's.
+fn engine_here(d: &serde_json::Value, p: MathProfile) -> bool {
+    match p {
+        MathProfile::Chromium | MathProfile::Chromium148 => chromium_profile(d) == Some(p),
+        _ => !d["versions"][engine_of(p)].is_null(),
+    }
+}
+
 /// Functions whose bits depend on the host C library's build, per profile (see the module doc).
 fn host_dependent(p: MathProfile, f: &str) -> bool {
-    p == MathProfile::Chromium && (f == "sin" || f == "cos")
+    p == MathProfile::Chromium148 && (f == "sin" || f == "cos")
+}
+
+#[test]
+fn the_installed_chromium_picks_its_profile() {
+    let d = |v: &str| serde_json::json!({"versions": {"chromium": v}});
+    assert_eq!(
+        chromium_profile(&d("chromium 156.0.8078.159")),
+        Some(MathProfile::Chromium)
+    );
+    assert_eq!(
+        chromium_profile(&d("chromium 148.0.7778.167")),
+        Some(MathProfile::Chromium148)
+    );
+    assert_eq!(chromium_profile(&serde_json::json!({"versions": {}})), None);
 }
 
 /// True when this process's glibc runs its generic (non-FMA) builds.
@@ -150,8 +192,8 @@ fn every_profile_matches_its_engine_bit_for_bit() {
     let mut bad = Vec::new();
     let mut checked = 0;
     for p in MathProfile::ALL {
-        if d["versions"][engine_of(p)].is_null() {
-            continue; // that browser is not here (its reason was printed)
+        if !engine_here(d, p) {
+            continue; // that browser is not here (its reason was printed), or another build
         }
         checked += 1;
         // Host-dependent functions are checked by the FMA-off child below.
@@ -169,11 +211,11 @@ fn every_profile_matches_its_engine_bit_for_bit() {
 fn chromium_sin_and_cos_match_with_glibcs_generic_build() {
     if fma_off() {
         let Some(d) = data() else { return };
-        if d["versions"]["chromium"].is_null() {
+        if chromium_profile(d) != Some(MathProfile::Chromium148) {
             return;
         }
-        let bad = rust_differences(d, MathProfile::Chromium, |f| {
-            host_dependent(MathProfile::Chromium, f)
+        let bad = rust_differences(d, MathProfile::Chromium148, |f| {
+            host_dependent(MathProfile::Chromium148, f)
         });
         assert!(bad.is_empty(), "{}", bad.join("\n"));
         return;
@@ -185,6 +227,15 @@ fn chromium_sin_and_cos_match_with_glibcs_generic_build() {
         return;
     }
     if !browser::ready(&root(), "chromium", "Chromium's sin and cos") {
+        return;
+    }
+    let Some(d) = data() else { return };
+    if chromium_profile(d) != Some(MathProfile::Chromium148) {
+        eprintln!(
+            "skipping: this Chromium ({}) calls the C library in its own process, as the chromium \
+             profile does, so its sin and cos are checked with the rest",
+            d["versions"]["chromium"]
+        );
         return;
     }
     let o = Command::new(std::env::current_exe().expect("test binary"))
@@ -232,17 +283,14 @@ fn the_javascript_engines_math_follows_the_profile() {
     let mut bad = Vec::new();
     for p in MathProfile::ALL {
         let engine = engine_of(p);
-        if d["versions"][engine].is_null() {
+        if !engine_here(d, p) {
             continue;
         }
-        let skip: Vec<&str> = if p == MathProfile::Chromium {
-            if fma_off() {
-                vec![]
-            } else {
-                vec!["sin", "cos"]
-            }
-        } else {
-            vec!["**"]
+        let skip: Vec<&str> = match p {
+            MathProfile::Chromium => vec![],
+            MathProfile::Chromium148 if fma_off() => vec![],
+            MathProfile::Chromium148 => vec!["sin", "cos"],
+            _ => vec!["**"],
         };
         let spec = spec_for(&skip);
         let js = JsDweet::with_math("", probe_options(), p).expect("engine");

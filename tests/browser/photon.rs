@@ -5,9 +5,11 @@
 //! byte, after every frame (the canvas as the dweet leaves it, before the site's CSS filter).
 //!
 //! The dweet's PRNG is `S(X*1e3+t)*1e4%1`, so one last-bit difference in `sin` changes every
-//! photon after it. Chromium's sin is glibc's generic build, which glibc on an x86-64 CPU with
-//! FMA does not pick, so on such a machine the comparison runs in a child process with
-//! `GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA` (see docs/browsers.md). Skips, saying why, when
+//! photon after it. Chromium 156 calls the C library's sin in its own process, as the chromium
+//! profile does, so the two are compared as a user runs them. Chromium 148's sin was glibc's
+//! generic build, which glibc on an x86-64 CPU with FMA does not pick, so under that build the
+//! comparison runs in a child process with `GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA`, under the
+//! chromium148 profile (see docs/browsers.md). Skips, saying why, when
 //! Chromium or playwright-core is missing (fails under `DWEET_REQUIRE_BROWSER=chromium`).
 
 use crate::browser;
@@ -48,11 +50,19 @@ fn compare(name: &str) {
         return;
     }
     let fma_off = std::env::var("GLIBC_TUNABLES").is_ok_and(|v| v.contains("-FMA"));
-    if cfg!(all(
-        target_os = "linux",
-        target_env = "gnu",
-        target_arch = "x86_64"
-    )) && !fma_off
+    let old = browser::chromium_major().is_some_and(|m| m < 156);
+    let profile = if old {
+        MathProfile::Chromium148
+    } else {
+        MathProfile::Chromium
+    };
+    if old
+        && cfg!(all(
+            target_os = "linux",
+            target_env = "gnu",
+            target_arch = "x86_64"
+        ))
+        && !fma_off
     {
         let o = Command::new(std::env::current_exe().expect("test binary"))
             .args(["--exact", name, "--nocapture"])
@@ -81,7 +91,7 @@ fn compare(name: &str) {
     );
     let js: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
 
-    let mut d = MathProfile::Chromium.scoped(|| PhotonDweet::new(Config::default()).unwrap());
+    let mut d = profile.scoped(|| PhotonDweet::new(Config::default()).unwrap());
     let mut x = Context::new();
     for f in 0..n {
         x.set_frame(f + 1);

@@ -40,6 +40,16 @@ fn visible_counts_are_the_full_maps() {
         let (v, vx) = run(cfg(&s), 2, 0.0);
         assert_eq!(v.map().kind(), "visible cells", "{model} {scale}");
         assert_ne!(f.map().kind(), "visible cells");
+        // The visible dweet drew its frames without its camera table (it reads the map's
+        // slots); the table it builds again on demand is the full dweet's, which kept it.
+        assert!(!v.holds_table(), "{model} {scale}: the table was kept");
+        assert!(f.holds_table());
+        assert_eq!(
+            v.table(),
+            f.table(),
+            "{model} {scale}: rebuilt table differs"
+        );
+        assert!(v.holds_table());
         let cells = surface_cells(v.table());
         let (a, b) = (counts(&cells, f.map()), counts(&cells, v.map()));
         assert_eq!(a, b, "{model} at scale {scale}: visible counts differ");
@@ -144,14 +154,14 @@ fn chains_converge_to_the_replays_image() {
 /// Peak resident memory of a scale-15 run, in MiB, from a child process: this test binary run
 /// again with `DWEET_RSS_CHILD` set, tracing and drawing at scale 15 and printing its `VmHWM`.
 #[test]
-fn scale_15_peak_rss_is_under_170_mib() {
+fn scale_15_peak_rss_is_under_160_mib() {
     if std::env::var_os("DWEET_RSS_CHILD").is_some() {
         return rss_child();
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "visible::scale_15_peak_rss_is_under_170_mib",
+            "visible::scale_15_peak_rss_is_under_160_mib",
             "--nocapture",
             "--test-threads",
             "1",
@@ -170,9 +180,11 @@ fn scale_15_peak_rss_is_under_170_mib() {
     eprintln!("scale 15 peak RSS: {mib:.0} MiB");
     // A full dense map at scale 15 would be 2187 MiB (and the hash map it fell back to, more).
     // Measured here: 184 to 206 MiB before the camera table was written in place and the
-    // estimator stopped keeping surface cells beside the visible map; 136 MiB after
-    // (2026-12-18, 2 cores). The margin is for the allocator's arenas, which vary by run.
-    assert!(mib < 170.0, "peak RSS {mib:.0} MiB at scale 15");
+    // estimator stopped keeping surface cells beside the visible map; 128 to 136 MiB after
+    // (2026-12-18, 2 cores); 120 to 122 MiB once the dweet dropped its camera table beside a
+    // visible map (2026-12-23). CI has read up to 22 MiB more than this machine for the same
+    // build (the allocator's arenas vary by run and machine), hence the margin.
+    assert!(mib < 160.0, "peak RSS {mib:.0} MiB at scale 15");
 }
 
 fn rss_child() {

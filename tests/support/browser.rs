@@ -58,3 +58,14 @@ pub fn ready(root: &Path, browser: &str, what: &str) -> bool {
     eprintln!("skipping {what} in {browser}: {why}");
     false
 }
+
+/// The major version of the `chromium` on PATH (`chromium --version` prints "Chromium
+/// 156.0.8078.159 built on Debian ..."), or None when it cannot be run or read.
+pub fn chromium_major() -> Option<u32> {
+    let o = Command::new("chromium").arg("--version").output().ok()?;
+    let text = String::from_utf8_lossy(&o.stdout);
+    text.split(|c: char| !c.is_ascii_digit())
+        .find(|s| !s.is_empty())?
+        .parse()
+        .ok()
+}
