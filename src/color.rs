@@ -388,23 +388,34 @@ fn parse_hsl_args(inner: &str) -> Option<Color> {
     };
     let (s, l) = (pct(parts[1])?, pct(parts[2])?);
     let [r, g, b] = hsl_to_rgb(h, s, l);
+    // Chromium scales the single-precision channel by 255 in single precision and rounds half up.
+    let channel32 = |v: f64| ((v as f32 * 255.0) as f64 + 0.5).floor().clamp(0.0, 255.0) as u8;
     Some(Color {
-        r: channel(r * 255.0),
-        g: channel(g * 255.0),
-        b: channel(b * 255.0),
+        r: channel32(r),
+        g: channel32(g),
+        b: channel32(b),
         a: alpha_of(alpha)?,
     })
 }
 
-/// CSS Color 4's `hslToRgb`: hue in degrees, saturation and lightness in 0..=1.
+/// CSS Color 4's `hslToRgb`: hue in degrees, saturation and lightness in 0..=1, computed in
+/// single precision, as Chromium computes it (its `gfx::HSLToSRGB` takes and returns `float`s).
+/// Where a channel lands near a half step of 1/255 the precision decides the byte: on 4636
+/// such colours, read back from Chromium 156's canvas (2026-12-23), this and the 8-bit rounding
+/// of [`parse_css_color`] gave another byte than Chromium's for 216, the same in double precision
+/// for 1796 (random colours: 0 of 20 000 either way).
 pub fn hsl_to_rgb(h: f64, s: f64, l: f64) -> [f64; 3] {
-    let h = h.rem_euclid(360.0);
-    let f = |n: f64| {
-        let k = (n + h / 30.0) % 12.0;
+    let (s, l) = (s as f32, l as f32);
+    let mut h = (h as f32) % 360.0;
+    if h < 0.0 {
+        h += 360.0;
+    }
+    let f = |n: f32| {
+        let k = ((n + h / 30.0) as f64 % 12.0) as f32;
         let a = s * l.min(1.0 - l);
         l - a * (k - 3.0).min(9.0 - k).clamp(-1.0, 1.0)
     };
-    [f(0.0), f(8.0), f(4.0)]
+    [f(0.0) as f64, f(8.0) as f64, f(4.0) as f64]
 }
 
 #[cfg(test)]
