@@ -114,11 +114,77 @@
 
   ["document", "navigator", "location", "speechSynthesis", "localStorage",
     "screen", "history", "crypto"].forEach(stubObject);
-  ["Image", "Audio", "AudioContext", "webkitAudioContext", "OffscreenCanvas", "DOMMatrix",
+  ["Image", "Audio", "OffscreenCanvas", "DOMMatrix",
     "requestAnimationFrame", "cancelAnimationFrame", "setTimeout", "setInterval", "clearTimeout",
     "clearInterval", "fetch", "createImageBitmap", "Blob", "alert", "btoa", "atob", "FontFace",
     "SpeechSynthesisUtterance", "MediaRecorder", "WebSocket", "Worker", "XMLHttpRequest",
     "matchMedia", "getComputedStyle", "prompt", "confirm", "open"].forEach(stubFunction);
+
+  // Web Audio without sound: `AudioContext` (and `webkitAudioContext`) make the nodes dweets
+  // use (oscillator, gain, biquad filter, delay, stereo panner, analyser), which connect, start
+  // and stop and take parameter values (stored as 32-bit floats, as an AudioParam does), but
+  // play nothing. A dweet that plays a tone as it draws draws what it draws in the browser.
+  // Other Web Audio methods are missing APIs.
+  function AudioParam(v) { this.defaultValue = v; this._v = Math.fround(v); }
+  def(AudioParam.prototype, "value", {
+    get: function () { return this._v; },
+    set: function (v) { this._v = Math.fround(+v); },
+    configurable: true,
+  });
+  ["setValueAtTime", "linearRampToValueAtTime", "exponentialRampToValueAtTime", "setTargetAtTime",
+    "setValueCurveAtTime", "cancelScheduledValues", "cancelAndHoldAtTime"].forEach(function (m) {
+    AudioParam.prototype[m] = function () { return this; };
+  });
+  function audioNode(ctx, params, extra) {
+    var n = {
+      context: ctx, numberOfInputs: 1, numberOfOutputs: 1,
+      connect: function (d) { return d; }, disconnect: function () {},
+    };
+    for (var k in params) n[k] = new AudioParam(params[k]);
+    for (var e in extra) n[e] = extra[e];
+    return n;
+  }
+  function sourceExtra(type) {
+    var started = false;
+    return {
+      type: type, onended: null, stop: function () {},
+      start: function () {
+        if (started) {
+          throw H.domError("InvalidStateError", "Failed to execute 'start' on 'AudioScheduledSourceNode': cannot call start more than once.");
+        }
+        started = true;
+      },
+    };
+  }
+  function AudioContext() {
+    if (new.target === undefined) throw new TypeError("Failed to construct 'AudioContext': Please use the 'new' operator, this DOM object constructor cannot be called as a function.");
+    var ctx = this;
+    this.sampleRate = 48000;
+    this.state = "running";
+    this.destination = { context: ctx, maxChannelCount: 2, numberOfInputs: 1, numberOfOutputs: 0 };
+    this.listener = {};
+    def(this, "currentTime", { get: function () { return nowMs / 1000; }, enumerable: true });
+  }
+  var AC = AudioContext.prototype;
+  AC.createOscillator = function () { return audioNode(this, { frequency: 440, detune: 0 }, sourceExtra("sine")); };
+  AC.createGain = function () { return audioNode(this, { gain: 1 }, {}); };
+  AC.createBiquadFilter = function () { return audioNode(this, { frequency: 350, detune: 0, Q: 1, gain: 0 }, { type: "lowpass" }); };
+  AC.createDelay = function () { return audioNode(this, { delayTime: 0 }, {}); };
+  AC.createStereoPanner = function () { return audioNode(this, { pan: 0 }, {}); };
+  AC.createAnalyser = function () {
+    return audioNode(this, {}, { fftSize: 2048, frequencyBinCount: 1024,
+      getByteFrequencyData: function (a) { a.fill(0); }, getByteTimeDomainData: function (a) { a.fill(128); },
+      getFloatFrequencyData: function (a) { a.fill(-Infinity); }, getFloatTimeDomainData: function (a) { a.fill(0); } });
+  };
+  ["resume", "suspend", "close"].forEach(function (m) {
+    AC[m] = function () { return Promise.resolve(); };
+  });
+  ["createBuffer", "createBufferSource", "createScriptProcessor", "createConvolver",
+    "createDynamicsCompressor", "createWaveShaper", "createPeriodicWave", "createMediaElementSource",
+    "decodeAudioData"].forEach(function (m) {
+    AC[m] = function () { H.missing("AudioContext." + m); };
+  });
+  G.AudioContext = G.webkitAudioContext = AudioContext;
 
   // The site's newCode(code): the body evaluated as `function u(t) {\ncode\n}` by a direct,
   // sloppy eval inside a function, and that function installed as the global `u`. So the name

@@ -234,3 +234,32 @@ fn mouse_events_reach_the_handlers_and_may_draw() {
     assert_eq!(d.last_error(), None);
     assert_eq!(alpha(&x, 0, 0), 255, "click and mousedown were seen");
 }
+
+#[test]
+fn web_audio_nodes_connect_and_play_nothing() {
+    // The 13653 pattern: an oscillator whose frequency is set, connected and started each frame.
+    clean_and_marked(
+        "a=new AudioContext;o=a.createOscillator();q=o.frequency.value=1e3/3;g=a.createGain();\
+         g.gain.setValueAtTime(.5,a.currentTime);o.connect(g).connect(a.destination);o.start();\
+         o.frequency.value==Math.fround(1e3/3)&&q==1e3/3&&o.type=='sine'&&\
+         new webkitAudioContext().sampleRate==48e3&&x.fillRect(0,0,1,1)",
+        3,
+    );
+    // A source starts once, as in Chrome (13653 calls start every frame: the error of frame 1 on).
+    let (d, _) = frames("t||(o=new AudioContext().createOscillator());o.start()", 2);
+    let e = d.last_error().expect("the second start throws");
+    assert!(
+        e.message.starts_with(
+            "InvalidStateError: Failed to execute 'start' on 'AudioScheduledSourceNode'"
+        ),
+        "{e:?}"
+    );
+    // What it does not make is a missing API, as before.
+    let (d, _) = frames("new AudioContext().createBufferSource()", 1);
+    assert_eq!(
+        d.last_error().map(|e| e.kind),
+        Some(JsErrorKind::MissingApi),
+        "{:?}",
+        d.last_error()
+    );
+}

@@ -110,7 +110,7 @@ export async function runDweet(browser, srv, d, { frames, pngFrames, seed, frame
     pending.set(n, body);
     return { body: 'ok' };
   });
-  const ctx = await browser.newContext({ viewport: { width: 1920, height: 1080 } });
+  const ctx = await browser.newContext({ viewport: { width: 1920, height: 1080 }, timezoneId: 'UTC' });
   const p = await ctx.newPage();
   const rec = { id: d.id, author: d.author, status: 'clean', error: null, error_frame: null, error_frames: 0, ms_per_frame: null, ms_total: 0, frames_run: 0, uses_random: false, random_calls: 0, size: null, empty_frames: [] };
   const times = [];

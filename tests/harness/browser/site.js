@@ -8,6 +8,10 @@
 //   `frame` and `FPS` the page's globals: all plain globals of the window (top-level `var`).
 // - Math.random is seeded with src/js/prelude.js (mulberry32), the file our engine runs, so
 //   dweets that call it draw the same numbers on both sides.
+// - `Date` and `performance.now()` run on the frame clock, as our engine's do (src/js/driver.js):
+//   Date.now() is 2024-01-02 00:00 UTC plus 1000 t, and performance.now() is 1000 t. The site
+//   leaves both on the visitor's wall clock, which no two runs share; the driver also sets the
+//   page's time zone to UTC (corpus_run.mjs), our engine's.
 // - `u` is made as the page's `newCode(code)` makes it: `eval("function u(t) {\n"+code+"\n}")`,
 //   a direct sloppy eval inside a function, its `u` installed as the global `u`. Code that does
 //   not compile: `u` throws its error every frame (the page's fallback).
@@ -33,6 +37,22 @@ var time = 0, frame = 0, FPS = 60;
   (0, eval)(D.prelude)(D.seed);
   var calls = 0, real = Math.random;
   Math.random = function random() { calls++; return real(); };
+  var EPOCH = 1704153600000, RealDate = Date;
+  var FrameDate = function Date(a, b, c, d, e, f, g) {
+    var n = arguments.length, now = EPOCH + time * 1000;
+    if (new.target === undefined) return String(new RealDate(now));
+    var args = n === 0 ? [now] : Array.prototype.slice.call(arguments);
+    return Reflect.construct(RealDate, args, new.target);
+  };
+  FrameDate.prototype = RealDate.prototype;
+  def(RealDate.prototype, "constructor", { value: FrameDate, writable: true, configurable: true });
+  FrameDate.now = function now() { return EPOCH + time * 1000; };
+  FrameDate.UTC = RealDate.UTC;
+  FrameDate.parse = RealDate.parse;
+  window.Date = FrameDate;
+  var realNow = performance.now.bind(performance); // the harness's own timings
+  def(window, "__realNow", { value: realNow });
+  def(performance, "now", { value: function now() { return time * 1000; }, configurable: true });
   var newCode = (0, eval)('(function (code) {\n  eval("function u(t) {\\n" + code + "\\n}");\n  return u;\n})');
   var loadError = null;
   try {
@@ -54,9 +74,9 @@ var time = 0, frame = 0, FPS = 60;
   def(window, "__dweetSteps", { value: function (n, limitMs) {
     var out = [];
     for (var i = 0; i < n; i++) {
-      var t0 = performance.now();
+      var t0 = realNow();
       var e = window.__dweetStep();
-      var ms = performance.now() - t0;
+      var ms = realNow() - t0;
       out.push({ ms: ms, error: e });
       if (ms > limitMs) break;
     }

@@ -84,16 +84,18 @@ async function chromium(browser, srv, d, a) {
         const ctx2 = canvas.getContext('2d');
         const out = [];
         let error = null;
-        const start = performance.now();
-        while (out.length < max && (out.length === 0 || performance.now() - start < seconds * 1000)) {
-          const t0 = performance.now();
+        // The real clock: the page's performance.now() is the dweet's frame clock (site.js).
+        const now = window.__realNow;
+        const start = now();
+        while (out.length < max && (out.length === 0 || now() - start < seconds * 1000)) {
+          const t0 = now();
           const e = window.__dweetStep();
           try {
             ctx2.getImageData(0, 0, 1, 1);
           } catch (_) {
             // a 0-sized canvas: nothing to read
           }
-          const ms = performance.now() - t0;
+          const ms = now() - t0;
           out.push(ms);
           if (e !== null && error === null) error = e;
           if (ms > limit) break;
