@@ -252,13 +252,15 @@ fn family_class(f: &Family) -> Option<Generic> {
     }
 }
 
-/// The face for a font: the first family we have, else Arial's (Liberation Sans).
+/// The face for a font: the first family we have, else Chromium's standard font, Times New
+/// Roman (Liberation Serif): `x.font='99px a'` is serif in Chromium 156 (its advances measured
+/// 2026-12-23; `@napi-rs/canvas`, whose fontconfig default is a sans face, differs).
 pub fn primary_face(spec: &FontSpec) -> FaceRef {
     let class = spec
         .families
         .iter()
         .find_map(family_class)
-        .unwrap_or(Generic::SansSerif);
+        .unwrap_or(Generic::Serif);
     let bold = spec.weight >= 600;
     let italic = spec.italic;
     let (id, fake_bold, fake_italic) = match class {
@@ -311,7 +313,7 @@ mod tests {
     fn families_resolve() {
         let face = |css: &str| primary_face(&FontSpec::parse(css).unwrap());
         assert_eq!(face("40px Arial").id, FaceId::Sans);
-        assert_eq!(face("40px a").id, FaceId::Sans); // unknown: the default font
+        assert_eq!(face("40px a").id, FaceId::Serif); // unknown: Chromium's standard font
         assert_eq!(face("bold 40px Helvetica").id, FaceId::SansBold);
         assert_eq!(face("italic 40px sans-serif").id, FaceId::SansItalic);
         let bi = face("italic bold 40px Arial");
