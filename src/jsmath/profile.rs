@@ -61,57 +61,36 @@ thread_local! {
 /// The host C library's functions where a profile reproduces them (glibc on Linux; elsewhere
 /// the platform's libm through Rust's std, what a browser there would call).
 mod host {
-    /// `host!(name => std fallback, ...)`: for each, the C library's one-argument `name`.
+    /// `host!(name(args) => std fallback, ...)`: for each, the C library's function `name`.
     macro_rules! host {
-        ($($name:ident => $std:path),* $(,)?) => {
+        ($($name:ident($($a:ident),+) => $std:path),* $(,)?) => {
             #[cfg(all(target_os = "linux", target_env = "gnu"))]
             mod c {
                 extern "C" {
-                    $(pub fn $name(x: f64) -> f64;)*
-                    pub fn pow(x: f64, y: f64) -> f64;
-                    pub fn atan2(y: f64, x: f64) -> f64;
+                    $(pub fn $name($($a: f64),+) -> f64;)*
                 }
             }
             $(
                 #[doc = concat!("The C library's `", stringify!($name), "`.")]
                 #[inline]
-                pub fn $name(x: f64) -> f64 {
+                pub fn $name($($a: f64),+) -> f64 {
                     #[cfg(all(target_os = "linux", target_env = "gnu"))]
                     // SAFETY: glibc's libm functions are pure functions of their arguments.
-                    return unsafe { c::$name(x) };
+                    return unsafe { c::$name($($a),+) };
                     #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-                    return $std(x);
+                    return $std($($a),+);
                 }
             )*
         };
     }
     host!(
-        sin => f64::sin, cos => f64::cos, tan => f64::tan, exp => f64::exp, log => f64::ln,
-        atan => f64::atan, asin => f64::asin, acos => f64::acos, sinh => f64::sinh,
-        cosh => f64::cosh, tanh => f64::tanh, asinh => f64::asinh, acosh => f64::acosh,
-        atanh => f64::atanh, log2 => f64::log2, log10 => f64::log10, expm1 => f64::exp_m1,
-        log1p => f64::ln_1p,
+        sin(x) => f64::sin, cos(x) => f64::cos, tan(x) => f64::tan, exp(x) => f64::exp,
+        log(x) => f64::ln, atan(x) => f64::atan, asin(x) => f64::asin, acos(x) => f64::acos,
+        sinh(x) => f64::sinh, cosh(x) => f64::cosh, tanh(x) => f64::tanh, asinh(x) => f64::asinh,
+        acosh(x) => f64::acosh, atanh(x) => f64::atanh, log2(x) => f64::log2,
+        log10(x) => f64::log10, expm1(x) => f64::exp_m1, log1p(x) => f64::ln_1p,
+        pow(x, y) => f64::powf, atan2(y, x) => f64::atan2,
     );
-
-    /// The C library's `pow`.
-    #[inline]
-    pub fn pow(x: f64, y: f64) -> f64 {
-        #[cfg(all(target_os = "linux", target_env = "gnu"))]
-        // SAFETY: as the functions above.
-        return unsafe { c::pow(x, y) };
-        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-        return x.powf(y);
-    }
-
-    /// The C library's `atan2(y, x)`.
-    #[inline]
-    pub fn atan2(y: f64, x: f64) -> f64 {
-        #[cfg(all(target_os = "linux", target_env = "gnu"))]
-        // SAFETY: as the functions above.
-        return unsafe { c::atan2(y, x) };
-        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-        return y.atan2(x);
-    }
 }
 
 /// ECMAScript's `Number::exponentiate` around a C `pow`: NaN for a NaN exponent and for

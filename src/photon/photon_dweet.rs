@@ -381,10 +381,8 @@ impl PhotonDweet {
     /// them after the loop gives the JavaScript's canvas).
     fn frame_js(&mut self, t: f64, x: &mut Context) {
         // Held aside while the photons are traced (they borrow the dweet mutably), then put back.
-        let table = match self.table.take() {
-            Some(table) => table,
-            None => build_table(&self.scene),
-        };
+        self.table();
+        let table = self.table.take().expect("the table was just made");
         let w = table.width;
         self.heights.resize(table.cells.len(), f64::NAN);
         for i in (0..table.cells.len() as u32).rev() {

@@ -101,19 +101,11 @@ fn engine_of(p: MathProfile) -> &'static str {
 }
 
 /// The chromium profile that reproduces the installed Chromium, from the version math.mjs
-/// printed ("chromium 156.0.8078.159"): `chromium148` before 156, else `chromium`.
+/// printed ("chromium 156.0.8078.159"; [`browser::chromium_profile`]).
 fn chromium_profile(d: &serde_json::Value) -> Option<MathProfile> {
     let v = d["versions"]["chromium"].as_str()?;
-    let major: u32 = v
-        .split(|c: char| !c.is_ascii_digit())
-        .find(|s| !s.is_empty())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("no version number in {v:?}"));
-    Some(if major < 156 {
-        MathProfile::Chromium148
-    } else {
-        MathProfile::Chromium
-    })
+    let major = browser::major_version(v).unwrap_or_else(|| panic!("no version number in {v:?}"));
+    Some(browser::chromium_profile(major))
 }
 
 /// True when `p`'s engine is here to check it against: Node always, a browser when math.mjs

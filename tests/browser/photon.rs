@@ -50,13 +50,9 @@ fn compare(name: &str) {
         return;
     }
     let fma_off = std::env::var("GLIBC_TUNABLES").is_ok_and(|v| v.contains("-FMA"));
-    let old = browser::chromium_major().is_some_and(|m| m < 156);
-    let profile = if old {
-        MathProfile::Chromium148
-    } else {
-        MathProfile::Chromium
-    };
-    if old
+    let profile =
+        browser::chromium_major().map_or(MathProfile::Chromium, browser::chromium_profile);
+    if profile == MathProfile::Chromium148
         && cfg!(all(
             target_os = "linux",
             target_env = "gnu",

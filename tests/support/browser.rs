@@ -59,13 +59,27 @@ pub fn ready(root: &Path, browser: &str, what: &str) -> bool {
     false
 }
 
-/// The major version of the `chromium` on PATH (`chromium --version` prints "Chromium
-/// 156.0.8078.159 built on Debian ..."), or None when it cannot be run or read.
-pub fn chromium_major() -> Option<u32> {
-    let o = Command::new("chromium").arg("--version").output().ok()?;
-    let text = String::from_utf8_lossy(&o.stdout);
+/// The first number in a version text ("Chromium 156.0.8078.159 built on Debian ...",
+/// "chromium 156.0.8078.159"): the major version.
+pub fn major_version(text: &str) -> Option<u32> {
     text.split(|c: char| !c.is_ascii_digit())
         .find(|s| !s.is_empty())?
         .parse()
         .ok()
+}
+
+/// The major version of the `chromium` on PATH, or None when it cannot be run or read.
+pub fn chromium_major() -> Option<u32> {
+    let o = Command::new("chromium").arg("--version").output().ok()?;
+    major_version(&String::from_utf8_lossy(&o.stdout))
+}
+
+/// The math profile that reproduces Chromium `major`: `chromium148` before 156 (the two builds
+/// this project's machines have carried; docs/browsers.md), else `chromium`.
+pub fn chromium_profile(major: u32) -> dweet::MathProfile {
+    if major < 156 {
+        dweet::MathProfile::Chromium148
+    } else {
+        dweet::MathProfile::Chromium
+    }
 }
