@@ -130,6 +130,7 @@ pub fn capture_with(
     }
     let mut written = Vec::new();
     let mut errors = Vec::new();
+    let frame_limit = runner.frame_limit();
     for &n in &wanted {
         runner.run_to(n + 1, |r| {
             on_event(Event::Progress {
@@ -149,7 +150,12 @@ pub fn capture_with(
             }
             if r.over_limit {
                 let secs = r.elapsed.as_secs_f64();
-                errors.push((r.n, format!("the call took {secs:.1} s, over dwitter's 4.1 s frame limit: the dweet is paused, as the site pauses it (u is no longer called)")));
+                let limit = if frame_limit == crate::runner::FRAME_LIMIT {
+                    "dwitter's 4.1 s frame limit".to_string()
+                } else {
+                    format!("the {} s frame limit", frame_limit.as_secs_f64())
+                };
+                errors.push((r.n, format!("the call took {secs:.1} s, over {limit}: the dweet is paused, as the site pauses it (u is no longer called)")));
             }
         });
         for (fe, e) in errors.drain(..) {

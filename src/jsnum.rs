@@ -9,7 +9,7 @@
 //! | `a<<b`, `a>>b`, `a>>>b` | [`shl`], [`shr`], [`ushr`] |
 //! | `~a` | [`bnot`] |
 //! | `a%b` | `a % b` (Rust's `%` on f64 is JavaScript's: the sign of `a`) |
-//! | `a**b` | [`pow_op`] (the engine's `**`); `Math.pow(a,b)` is [`crate::jsmath::pow`] |
+//! | `a**b` | [`pow_op`] (the engine's `**`, under the Math profile, as `Math.pow`) |
 //! | `if(a)`, `a?b:c` | [`truthy`]`(a)` (0, -0 and NaN are false) |
 //! | `Math.round`, `Math.min`, `Math.max` | [`round`], [`min`], [`max`] |
 //! | `Math.random()` | [`JsRandom::next`] (mulberry32, as the engine seeds it) |
@@ -136,16 +136,12 @@ pub fn ushr(a: f64, b: f64) -> f64 {
     (to_uint32(a) >> (to_uint32(b) & 31)) as f64
 }
 
-/// The engine's `**` operator: QuickJS calls the C library's `pow` for it (see
-/// [`crate::jsmath`]), and so does Rust's `powf`. V8 (the site) computes `**` with its own
-/// `pow`, [`crate::jsmath::pow`], which agrees except in the last bit now and then.
+/// The `**` operator under the thread's Math profile ([`crate::MathProfile::current`]), as
+/// the JavaScript engine computes it: the profile's `Math.pow` (glibc's pow under the default
+/// `chromium` profile, V8's fdlibm pow under `node20`), with ECMAScript's NaN cases.
 #[inline]
 pub fn pow_op(a: f64, b: f64) -> f64 {
-    // ECMAScript: 1 ** NaN and (-1) ** ±Infinity are NaN where C's pow gives 1.
-    if b.is_nan() || (a.abs() == 1.0 && b.is_infinite()) {
-        return f64::NAN;
-    }
-    a.powf(b)
+    crate::jsmath::MathProfile::current().pow(a, b)
 }
 
 /// JavaScript's ToBoolean for a number: false for 0, -0 and NaN.
@@ -285,6 +281,16 @@ mod helper_tests {
         assert!(min(1.0, f64::NAN).is_nan());
         assert!(pow_op(1.0, f64::INFINITY).is_nan());
         assert_eq!(pow_op(2.0, 10.0), 1024.0);
+        // Under node20, `**` is V8's pow, which differs from the C library's now and then.
+        let (x, y) = (0..400)
+            .map(|i| (i as f64 * 0.731 + 0.5, (i % 13) as f64 * 0.37 - 2.0))
+            .find(|&(x, y)| crate::jsmath::pow(x, y) != x.powf(y))
+            .expect("a pair where V8 and glibc differ");
+        let before = crate::MathProfile::Node20.set_current();
+        let node20 = pow_op(x, y);
+        before.set_current();
+        assert_eq!(node20, crate::jsmath::pow(x, y));
+        assert_eq!(pow_op(x, y), crate::MathProfile::current().pow(x, y));
         assert!(truthy(-1.0) && !truthy(-0.0) && !truthy(0.0));
     }
 

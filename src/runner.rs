@@ -228,6 +228,8 @@ pub struct Runner {
     pub errors: ErrorLog,
     last_error: Option<String>,
     timed_out: bool,
+    /// The pause rule's limit ([`FRAME_LIMIT`] unless set).
+    frame_limit: Duration,
 }
 
 impl std::fmt::Debug for Runner {
@@ -249,7 +251,20 @@ impl Runner {
             errors: ErrorLog::default(),
             last_error: None,
             timed_out: false,
+            frame_limit: FRAME_LIMIT,
         }
+    }
+
+    /// Pauses the dweet after a call longer than `limit` instead of the site's [`FRAME_LIMIT`]
+    /// (a slow machine, a dweet that is heavy on purpose). A JavaScript dweet's engine has a
+    /// limit of its own ([`crate::js::JsOptions::frame_limit`]): set both alike.
+    pub fn set_frame_limit(&mut self, limit: Duration) {
+        self.frame_limit = limit;
+    }
+
+    /// The pause rule's limit: [`FRAME_LIMIT`] unless [`Runner::set_frame_limit`] changed it.
+    pub fn frame_limit(&self) -> Duration {
+        self.frame_limit
     }
 
     /// Charges the canvas's allocations to `budget` (see [`Context::set_budget`]).
@@ -257,7 +272,7 @@ impl Runner {
         self.x.set_budget(budget);
     }
 
-    /// True once a call ran over [`FRAME_LIMIT`]: the dweet is paused, as the site's loop
+    /// True once a call ran over the frame limit ([`FRAME_LIMIT`]): the dweet is paused, as the site's loop
     /// buster pauses it, and later steps do not call it (the clock still moves on).
     pub fn timed_out(&self) -> bool {
         self.timed_out
@@ -285,7 +300,7 @@ impl Runner {
         let elapsed = start.elapsed();
         let error = result.err();
         self.last_error = error.clone();
-        let over_limit = elapsed > FRAME_LIMIT;
+        let over_limit = elapsed > self.frame_limit;
         self.timed_out |= over_limit;
         FrameReport {
             n,

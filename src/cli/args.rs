@@ -330,6 +330,9 @@ pub struct CaptureArgs {
     /// JavaScript to capture instead of a registered dweet.
     #[command(flatten)]
     pub js: JsFlags,
+    /// Pause the dweet after a call longer than MS milliseconds (the site's limit is 4100).
+    #[arg(long, value_name = "MS", default_value_t = 4100, value_parser = clap::value_parser!(u64).range(1..=86_400_000))]
+    pub frame_limit_ms: u64,
 }
 
 #[cfg(test)]

@@ -78,13 +78,22 @@ pub fn read_limited(r: impl Read, what: &str) -> Result<String> {
 /// The dweet for the flags: `None` when no JavaScript was given.
 #[cfg(feature = "js")]
 pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
+    build_with_limit(f, dweet::FRAME_LIMIT)
+}
+
+/// [`build`], with the engine's frame limit `limit` instead of the site's.
+#[cfg(feature = "js")]
+pub fn build_with_limit(
+    f: &JsFlags,
+    limit: std::time::Duration,
+) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
     let Some(src) = source(f)? else {
         return Ok(None);
     };
     let opts = dweet::js::JsOptions {
         seed: f.seed.unwrap_or(0),
         memory: f.memory.unwrap_or(dweet::budget::DEFAULT_MEMORY),
-        ..Default::default()
+        frame_limit: limit,
     };
     let d = dweet::js::JsDweet::new(&src.code, opts)?;
     Ok(Some((
@@ -125,6 +134,15 @@ pub fn build(f: &JsFlags) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
         anyhow::bail!("this build cannot run JavaScript (built without the `js` feature); rebuild with `cargo build --features js`");
     }
     Ok(None)
+}
+
+/// [`build`]; the limit has no engine to go to.
+#[cfg(not(feature = "js"))]
+pub fn build_with_limit(
+    f: &JsFlags,
+    _limit: std::time::Duration,
+) -> Result<Option<(String, Box<dyn dweet::Dweet>)>> {
+    build(f)
 }
 
 /// A JavaScript dweet that prints its errors to stderr, each kind once and then at 10, 100, ...

@@ -108,7 +108,8 @@ fn run_list(a: ListArgs) -> Result<ExitCode> {
 
 fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
     let frames = dweet::parse_frames(&a.frames).context("--frames")?;
-    let (name, dweet) = match js::build(&a.js)? {
+    let frame_limit = std::time::Duration::from_millis(a.frame_limit_ms);
+    let (name, dweet) = match js::build_with_limit(&a.js, frame_limit)? {
         Some((stem, d)) => {
             a.dweet
                 .check_applies("JavaScript given with --js or --code")?;
@@ -126,6 +127,7 @@ fn run_capture(a: CaptureArgs) -> Result<ExitCode> {
         anyhow::bail!("--name takes letters, digits, '-' and '_' only");
     }
     let mut runner = dweet::Runner::new(dweet);
+    runner.set_frame_limit(frame_limit);
     if !a.js.given() {
         if let Some(m) = a.js.memory {
             runner.set_budget(Some(dweet::budget::Budget::new(m)));

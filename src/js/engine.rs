@@ -158,6 +158,8 @@ pub struct Engine {
     deadline: Rc<Cell<Option<Instant>>>,
     interrupted: Rc<Cell<bool>>,
     budget: Arc<Budget>,
+    /// The Math profile, which `**` follows too ([`super::pow`]).
+    math: crate::jsmath::MathProfile,
 }
 
 impl std::fmt::Debug for Engine {
@@ -212,6 +214,7 @@ impl Engine {
                 over
             })));
         }
+        let _pow = super::pow::Scope::enter(math);
         let context =
             Context::full(&runtime).map_err(|e| anyhow::anyhow!("starting QuickJS: {e}"))?;
         let (compile, step, pointer) = context
@@ -260,6 +263,7 @@ impl Engine {
             deadline,
             interrupted,
             budget: budget.clone(),
+            math,
         })
     }
 
@@ -286,6 +290,7 @@ impl Engine {
         limit: Duration,
         f: impl for<'js> FnOnce(&Ctx<'js>) -> rquickjs::Result<Value<'js>>,
     ) -> (Outcome, Option<String>) {
+        let _pow = super::pow::Scope::enter(self.math);
         self.interrupted.set(false);
         let at = Instant::now().checked_add(limit);
         self.deadline.set(at);

@@ -15,6 +15,8 @@
 //!   [`Context`] method of the same name (see context.js and `native.rs`);
 //! - `Math.random` is mulberry32 seeded with [`JsOptions::seed`] (default 0) before the dweet
 //!   runs (prelude.js, the same file the Node harness installs), so runs are deterministic;
+//! - `Math.*` and the `**` operator follow the Math profile ([`crate::jsmath::MathProfile`]):
+//!   `**` through a hook in QuickJS's C build, see [`exponent_follows_profile`];
 //! - an exception in `u` is kept as [`JsDweet::last_error`] and shown as the status; the next
 //!   frame runs as usual, and a clean frame clears it;
 //! - a call longer than [`JsOptions::frame_limit`] (4.1 s, the site's) is interrupted, and the
@@ -42,11 +44,13 @@ mod error;
 mod fast;
 mod host;
 pub(crate) mod native;
+mod pow;
 pub mod profile;
 
 pub use crate::runner::TIMED_OUT;
 pub use engine::PRELUDE_JS;
 pub use error::{JsError, JsErrorKind};
+pub use pow::exponent_follows_profile;
 
 use crate::budget::{Budget, Refusal};
 use crate::canvas::Context;

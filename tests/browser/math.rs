@@ -259,7 +259,11 @@ fn probe_options() -> JsOptions {
 fn the_javascript_engines_math_follows_the_profile() {
     let Some(d) = data() else { return };
     let probe = d["probe"].as_str().expect("probe");
-    // `**` is QuickJS's own operator: glibc's pow, the chromium profile's; see the ignored test.
+    // `**` is QuickJS's own operator, routed to the profile's pow by the C build (src/js/pow.rs).
+    assert!(
+        dweet::js::exponent_follows_profile(),
+        "this build's QuickJS calls the C library's pow for `**`: is .cargo/config.toml's CFLAGS overridden?"
+    );
     let spec_for = |skip: &[&str]| {
         let mut m = serde_json::Map::new();
         for (f, s) in d["functions"].as_object().expect("functions") {
@@ -282,7 +286,7 @@ fn the_javascript_engines_math_follows_the_profile() {
             MathProfile::Chromium => vec![],
             MathProfile::Chromium148 if fma_off() => vec![],
             MathProfile::Chromium148 => vec!["sin", "cos"],
-            _ => vec!["**"],
+            _ => vec![],
         };
         let spec = spec_for(&skip);
         let js = JsDweet::with_math("", probe_options(), p).expect("engine");
@@ -305,44 +309,6 @@ fn the_javascript_engines_math_follows_the_profile() {
             if n > 0 {
                 bad.push(format!("{p} Math {f}: {n} of {} differ", want.len()));
             }
-        }
-    }
-    assert!(bad.is_empty(), "{}", bad.join("\n"));
-}
-
-/// Known gap: `**` is QuickJS's operator, which calls the C library's pow: right for the
-/// chromium profile, not for firefox (SpiderMonkey squares whole exponents) or node20 (V8's
-/// fdlibm pow). Run with `--ignored` to see the count.
-#[test]
-#[ignore = "known gap: `**` is QuickJS's C pow under every profile (docs/browsers.md)"]
-fn exponent_operator_follows_firefox_and_node20() {
-    let Some(d) = data() else { return };
-    let probe = d["probe"].as_str().expect("probe");
-    let mut bad = Vec::new();
-    for p in [MathProfile::Firefox, MathProfile::Node20] {
-        let engine = engine_of(p);
-        if d["versions"][engine].is_null() {
-            continue;
-        }
-        let s = &d["functions"]["**"];
-        let spec = serde_json::json!({"**": {"expr": s["expr"], "inputs": s["inputs"]}});
-        let js = JsDweet::with_math("", probe_options(), p).expect("engine");
-        let src = format!(
-            "({probe})(JSON.parse({}))",
-            serde_json::to_string(&spec.to_string()).expect("json")
-        );
-        let got: serde_json::Value =
-            serde_json::from_str(&js.eval_string(&src).expect("runs")).expect("json");
-        let want = s["engines"][engine].as_array().expect("results");
-        let n = got["**"]
-            .as_array()
-            .expect("ours")
-            .iter()
-            .zip(want)
-            .filter(|(a, b)| !same(num(a), num(b)))
-            .count();
-        if n > 0 {
-            bad.push(format!("{p} `**`: {n} of {} differ", want.len()));
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));

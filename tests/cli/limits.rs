@@ -98,8 +98,19 @@ fn tmp(name: &str) -> PathBuf {
 
 /// Captures `code` at `frames` under a budget of `memory`, into a fresh directory.
 fn capture(name: &str, code: &str, frames: &str, memory: &str) -> (Run, PathBuf) {
+    capture_with(name, code, frames, memory, &[])
+}
+
+/// [`capture`] with more flags.
+fn capture_with(
+    name: &str,
+    code: &str,
+    frames: &str,
+    memory: &str,
+    more: &[&str],
+) -> (Run, PathBuf) {
     let out = tmp(name);
-    let r = run(&[
+    let mut args = vec![
         "capture",
         "--code",
         code,
@@ -109,9 +120,15 @@ fn capture(name: &str, code: &str, frames: &str, memory: &str) -> (Run, PathBuf)
         out.to_str().unwrap(),
         "--memory",
         memory,
-    ]);
+    ];
+    args.extend_from_slice(more);
+    let r = run(&args);
     (r, out)
 }
+
+/// A frame limit no call here comes near, so that a loaded machine cannot turn the outcome
+/// under test into the pause (which has tests of its own).
+const NO_PAUSE: [&str; 2] = ["--frame-limit-ms", "600000"];
 
 /// The child's peak RSS stayed under the budget plus what the binary itself holds (its code,
 /// fonts, the 1920x1080 canvas and the PNG encoder: under 150 MiB).
@@ -246,18 +263,22 @@ fn row4_long_messages_are_shortened_and_counted() {
         r.stderr.len()
     );
     assert_peak_under(&r, 512 * MIB);
-    let (r, _) = capture("message-1e8", "throw 'x'.repeat(1e8)", "0", "1G");
+    // The 100 MB message is copied on its way out of the engine, which on a loaded machine can
+    // pass 4.1 s; without the pause the message itself is what stderr shows, shortened.
+    let (r, _) = capture_with("message-1e8", "throw 'x'.repeat(1e8)", "0", "1G", &NO_PAUSE);
     assert_clean_exit(&r);
-    // The 100 MB message is copied on its way out of the engine: on a loaded machine that can
-    // pass 4.1 s, and then the call is paused as the site pauses it, and says so, which is the
-    // other clean outcome (docs/limits.md). Either way stderr stays short.
     assert!(
-        r.stderr.contains("… (99998000 more characters)")
-            || r.stderr.contains("Frame timed out, paused dweet."),
+        r.stderr.contains("… (99998000 more characters)"),
+        "{}",
+        &r.stderr[..r.stderr.len().min(3000)]
+    );
+    assert!(
+        !r.stderr.contains("paused"),
         "{}",
         &r.stderr[..r.stderr.len().min(3000)]
     );
     assert!(r.stderr.len() < 5000);
+    assert_peak_under(&r, 1024 * MIB);
 }
 
 // Row 5: --threads is capped with a clear error.
@@ -283,6 +304,29 @@ fn row5_threads_are_capped() {
     ]);
     assert_eq!(r.status.code(), Some(2));
     assert!(r.stderr.contains("256"), "{}", r.stderr);
+}
+
+// Rows 4 and 10 run with `--frame-limit-ms`: it moves the pause, headless and in the engine,
+// and refuses nonsense.
+#[test]
+fn the_frame_limit_flag_moves_the_pause() {
+    let spin = "for(i=0;i<3e7;i++);";
+    // Under the site's limit the spin is well inside one frame; under a 1 ms limit it pauses.
+    let (r, _) = capture_with("limit-1ms", spin, "0,1", "256M", &["--frame-limit-ms", "1"]);
+    assert_clean_exit(&r);
+    assert!(
+        r.stderr.contains("Frame timed out, paused dweet."),
+        "{}",
+        r.stderr
+    );
+    let (r, _) = capture_with("limit-long", spin, "0,1", "256M", &NO_PAUSE);
+    assert_clean_exit(&r);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    for bad in ["0", "x", "99999999999"] {
+        let r = run(&["capture", "default", "--frame-limit-ms", bad]);
+        assert_eq!(r.status.code(), Some(2), "{bad}: {}", r.stderr);
+        assert!(r.stderr.contains("--frame-limit-ms"), "{}", r.stderr);
+    }
 }
 
 // Row 7: `Date` and `performance.now()` run on the frame clock: reruns are byte-identical.
@@ -365,21 +409,21 @@ fn row10_microtasks_run_after_each_call() {
         png(&out, 0) == png(&direct, 0),
         "the Promise job did not draw"
     );
-    let (r, _) = capture(
+    // The jobs drain after every one of the 31 calls, and memory stays in budget (on a loaded
+    // machine 2e5 jobs may pass 4.1 s, hence the long limit).
+    let (r, out) = capture_with(
         "promises",
-        "for(i=2e5;i--;)Promise.resolve().then(()=>0)",
-        "0..30",
+        "for(i=2e5;i--;)Promise.resolve().then(()=>0);x.fillRect(frame*9,0,9,9)",
+        "0..=30",
         "256M",
+        &NO_PAUSE,
     );
     assert_clean_exit(&r);
-    // The jobs drain each frame (on a loaded machine 2e5 of them may pass 4.1 s: then the
-    // dweet is paused, as the site would), and memory stays in budget.
-    assert!(
-        r.stderr.is_empty() || r.stderr.contains("Frame timed out, paused dweet."),
-        "{}",
-        r.stderr
-    );
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
     assert_peak_under(&r, 256 * MIB);
+    let (s, direct) = capture("promises-direct", "x.fillRect(frame*9,0,9,9)", "30", "256M");
+    assert_clean_exit(&s);
+    assert!(png(&out, 30) == png(&direct, 30), "not every call ran");
     // A queue that never empties times out like a loop. Each job of this chain keeps the
     // promise before it pending, so it also grows the heap (486 MiB of peak RSS after 5.35 s
     // here, with --memory 2G): with room for 4.1 s of it, it can only time out.
@@ -397,20 +441,21 @@ fn row10_microtasks_run_after_each_call() {
     );
     // In a small budget the same chain runs out of memory inside a job, where the error
     // becomes a rejection nobody handles: the host still says so (a browser's tab would
-    // crash), or, on a slow machine, the frame times out first. It is never silent.
-    let (r, _) = capture(
+    // crash). It is never silent.
+    let (r, _) = capture_with(
         "promise-oom",
         "f=()=>Promise.resolve().then(f);f()",
         "0,1",
         "64M",
+        &NO_PAUSE,
     );
     assert_clean_exit(&r);
     assert!(
-        r.stderr.contains("the JavaScript heap could not grow by")
-            || r.stderr.contains("Frame timed out, paused dweet."),
+        r.stderr.contains("the JavaScript heap could not grow by"),
         "{}",
         r.stderr
     );
+    assert!(!r.stderr.contains("paused"), "{}", r.stderr);
     assert_peak_under(&r, 64 * MIB);
 }
 

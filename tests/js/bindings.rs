@@ -423,6 +423,36 @@ fn math_cos_tan_pow_and_c_t_are_v8s_under_node20() {
 }
 
 #[test]
+fn the_exponent_operator_follows_the_profile() {
+    // `a ** b`, `a **= b` and a folded constant: QuickJS's C pow is routed to the profile's
+    // (src/js/pow.rs), so under node20 they are V8's fdlibm pow, not the C library's.
+    assert!(dweet::js::exponent_follows_profile());
+    let _profile = Node20Scope::enter();
+    let base = |i: usize| i as f64 * 0.731 + 0.5;
+    let expo = |i: usize| (i % 13) as f64 * 0.37 - 2.0;
+    let want: Vec<f64> = (0..400)
+        .map(|i| dweet::jsmath::pow(base(i), expo(i)))
+        .collect();
+    assert!((0..400).any(|i| base(i).powf(expo(i)) != want[i]));
+    assert_eq!(js_numbers("(i*0.731+0.5)**((i%13)*0.37-2)", 400), want);
+    assert_eq!(
+        js_numbers(
+            "(function(a){a**=(i%13)*0.37-2;return a})(i*0.731+0.5)",
+            400
+        ),
+        want
+    );
+    // A pair where V8 and the C library differ, written as constants QuickJS folds.
+    let i = (0..400)
+        .find(|&i| base(i).powf(expo(i)) != want[i])
+        .unwrap();
+    let folded = thrown_numbers(&format!("throw String({:?}**{:?})", base(i), expo(i)));
+    assert_eq!(folded, [want[i]]);
+    // ECMAScript's special case survives the hook.
+    assert!(thrown_numbers("throw String(1**(1/0))")[0].is_nan());
+}
+
+#[test]
 fn math_functions_stay_ordinary_writable_properties() {
     // Dweets reassign Math.cos and friends; C and T keep the functions the page started with.
     let got = thrown_numbers(
