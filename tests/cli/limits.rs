@@ -541,6 +541,37 @@ fn row13_the_scale_error_is_whole() {
     );
 }
 
+// Row 14: a long run shows a progress bar on a terminal, and none when stderr is a pipe. The
+// terminal is a real pseudo-terminal, from util-linux's `script` (Debian's essential bsdutils).
+#[test]
+fn row14_long_runs_show_a_progress_bar_on_a_terminal() {
+    let bin = env!("CARGO_BIN_EXE_dweet");
+    let bench = "bench photon --scale 1 --seconds 2.5";
+    let o = Command::new("script")
+        .args(["-qec", &format!("{bin} {bench}"), "/dev/null"])
+        .env_remove("DISPLAY")
+        .stdin(Stdio::null())
+        .output()
+        .expect("util-linux's `script` runs (apt-get install bsdutils)");
+    let tty = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{tty}");
+    // indicatif's bar: the message, the bar's blocks, steps of the 2500 ms of tracing.
+    assert!(
+        tty.contains("bench photon (ms of tracing) ")
+            && tty.contains("/2500 [")
+            && tty.contains('█'),
+        "no bar on the terminal: {}",
+        &tty[..tty.len().min(2000)]
+    );
+    let r = run(&bench.split(' ').collect::<Vec<_>>());
+    assert!(r.status.success(), "{}", r.stderr);
+    assert!(
+        !r.stderr.contains("ms of tracing"),
+        "a bar on a pipe: {}",
+        r.stderr
+    );
+}
+
 // Row 14: output paths are checked before the run starts.
 #[test]
 fn row14_plot_paths_are_checked_first() {
