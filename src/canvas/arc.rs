@@ -307,13 +307,14 @@ fn build_unit_arc(
             count += 1;
         }
     }
-    // Turn the arc to start at u0, and mirror it for an anticlockwise sweep.
+    // Mirror the arc for an anticlockwise sweep, then turn it to start at u0: Skia's
+    // `matrix.setSinCos(u0)` then `preScale(1, -1)`, so the mirror comes first.
     let (sin, cos) = (u0.1, u0.0);
     let flip = if ccw { -1.0 } else { 1.0 };
     for c in &mut conics[..count] {
         for p in &mut c.0 {
-            let (px, py) = *p;
-            *p = (cos * px - sin * py, flip * (sin * px + cos * py));
+            let (px, py) = (p.0, flip * p.1);
+            *p = (cos * px - sin * py, sin * px + cos * py);
         }
     }
     // No conic at all (a sweep too small to leave the start): Skia draws a line to the end.
@@ -471,6 +472,36 @@ mod tests {
         assert!((s - 1.5 * PI).abs() < 1e-6 && (e - 2.0 * PI).abs() < 1e-6);
         // A plain sweep is kept.
         assert_eq!(sweep(1.0, 2.0, false), (1.0, 2.0));
+    }
+
+    #[test]
+    fn an_anticlockwise_arc_runs_between_its_own_angles() {
+        // arc(0, 0, 100, 1.2, 0.8, true): a short anticlockwise sweep from 1.2 rad to 0.8 rad.
+        // Every point of the path lies on the circle between those angles (it was mirrored
+        // about the x axis, to -1.2..-0.8, whenever the start was not 0).
+        for (a0, a1) in [(1.2f64, 0.8f64), (2.5, -0.3), (-2.0, -2.9), (4.0, 3.9)] {
+            let mut x = Context::with_size(10, 10);
+            x.arc(0.0, 0.0, 100.0, a0, a1, true);
+            let path = x.path.builder.clone().finish().unwrap();
+            let pts = path.points();
+            let (first, last) = (pts[0], pts[pts.len() - 1]);
+            let at = |a: f64| (100.0 * a.cos(), 100.0 * a.sin());
+            let near = |p: tiny_skia::Point, q: (f64, f64)| {
+                (p.x as f64 - q.0).abs() < 0.01 && (p.y as f64 - q.1).abs() < 0.01
+            };
+            assert!(near(first, at(a0)), "{a0} {a1}: starts at {first:?}");
+            assert!(near(last, at(a1)), "{a0} {a1}: ends at {last:?}");
+            // Each on-curve point is within the sweep, going anticlockwise from a0 to a1.
+            let span = (a0 - a1).rem_euclid(std::f64::consts::TAU);
+            for p in pts {
+                let a = (p.y as f64).atan2(p.x as f64);
+                let back = (a0 - a).rem_euclid(std::f64::consts::TAU);
+                assert!(
+                    back <= span + 0.02 || back >= std::f64::consts::TAU - 0.02,
+                    "{a0} {a1}: {p:?} at {a}"
+                );
+            }
+        }
     }
 
     #[test]

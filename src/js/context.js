@@ -142,6 +142,11 @@
   method(P, "setTransform", function setTransform(a, b, c, d, e, f) {
     own(this);
     if (arguments.length === 0) return N.resetTransform();
+    if (arguments.length === 1) {
+      // setTransform(DOMMatrix2DInit): a matrix or a dictionary of a..f / m11..m42.
+      var m = DOMMatrix.fromMatrix(a);
+      return N.setTransform(m.a, m.b, m.c, m.d, m.e, m.f);
+    }
     if (arguments.length < 6) missing("x.setTransform(DOMMatrix)");
     N.setTransform(+a, +b, +c, +d, +e, +f);
   });

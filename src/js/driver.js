@@ -114,7 +114,7 @@
 
   ["document", "navigator", "location", "speechSynthesis", "localStorage",
     "screen", "history", "crypto"].forEach(stubObject);
-  ["Image", "Audio", "OffscreenCanvas", "DOMMatrix",
+  ["Image", "Audio", "OffscreenCanvas",
     "requestAnimationFrame", "cancelAnimationFrame", "setTimeout", "setInterval", "clearTimeout",
     "clearInterval", "fetch", "createImageBitmap", "Blob", "alert", "btoa", "atob", "FontFace",
     "SpeechSynthesisUtterance", "MediaRecorder", "WebSocket", "Worker", "XMLHttpRequest",

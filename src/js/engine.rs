@@ -2,7 +2,8 @@
 //! bindings evaluated into it, Math.random seeded, and the time limit.
 //!
 //! Setup, in order: the helpers (support.js), `Path2D` and the shared path methods
-//! (path2d.js), the context and canvas bindings (context.js), the
+//! (path2d.js), `DOMPoint` and `DOMMatrix` (geometry.js), the context and canvas bindings
+//! (context.js), the
 //! page's globals and entry points (driver.js), then the seeded `Math.random` (prelude.js,
 //! called with the seed). The dweet's own code is compiled later, on the first frame, with the
 //! canvas in place, since the site's fallback form can run code at compile time.
@@ -23,6 +24,7 @@ use std::time::{Duration, Instant};
 const SUPPORT_JS: &str = include_str!("support.js");
 const PATH2D_JS: &str = include_str!("path2d.js");
 const CONTEXT_JS: &str = include_str!("context.js");
+const GEOMETRY_JS: &str = include_str!("geometry.js");
 const DRIVER_JS: &str = include_str!("driver.js");
 /// The seeded `Math.random` (mulberry32), shared with the Node comparison harness.
 pub const PRELUDE_JS: &str = include_str!("prelude.js");
@@ -237,6 +239,8 @@ impl Engine {
                     .map_err(|e| fail(&ctx, e))?;
                 run(PATH2D_JS)?
                     .call::<_, ()>((native.clone(), helpers.clone()))
+                    .map_err(|e| fail(&ctx, e))?;
+                ctx.eval_with_options::<(), _>(GEOMETRY_JS, sloppy())
                     .map_err(|e| fail(&ctx, e))?;
                 let bound: Object = run(CONTEXT_JS)?
                     .call((native.clone(), helpers.clone()))

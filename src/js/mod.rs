@@ -31,9 +31,10 @@
 //! - `Date` and `performance.now()` run on the frame clock: `Date.now()` is
 //!   [`DATE_EPOCH_MS`] + 1000 t, in UTC, so reruns are byte-identical (the site leaves both on
 //!   the visitor's wall clock);
-//! - browser APIs this runtime lacks (gradients, patterns, `DOMMatrix`, `AudioContext`,
+//! - browser APIs this runtime lacks (gradients, patterns, `getTransform`,
 //!   `document`, `Image`, ...) are stubs that record their name ([`JsDweet::missing_apis`]) and
-//!   throw a `MissingApiError`. Text, shadows, filters, Path2D, clipping and dashes are bound.
+//!   throw a `MissingApiError`. Text, shadows, filters, Path2D, clipping, dashes, `DOMPoint` and
+//!   `DOMMatrix` are bound.
 //!
 //! Nothing a dweet does can panic the host: every failure is a [`JsError`].
 

@@ -453,6 +453,36 @@ fn the_exponent_operator_follows_the_profile() {
 }
 
 #[test]
+fn dom_matrix_and_dom_point_compute_as_the_spec_says() {
+    // Dweet 10902's own chain: a 16-value matrix, rotateAxisAngle, transformPoint, and the
+    // point's w used as a size.
+    let got = thrown_numbers(
+        "var m=new DOMMatrix([...'3000030000350000']),p=m.transformPoint(new DOMPoint(1,2,3));\
+         var r=new DOMMatrix().rotateAxisAngle(0,0,1,90).transformPoint(new DOMPoint(1,0));\
+         var q=new DOMMatrix([2,0,0,2,10,20]),i=q.inverse().multiply(q);\
+         var s=new DOMMatrix().translate(5,6).scale(2).transformPoint({x:1,y:1});\
+         throw [p.x,p.y,p.z,p.w,m.is2D,q.is2D,Math.round(r.x*1e9),Math.round(r.y*1e9),i.isIdentity,s.x,s.y,q.e,q.m42].map(Number).join(' ')",
+    );
+    // Column-major: p = (3·1, 3·2, 3·3, 5·3); a quarter turn about z takes x to y.
+    assert_eq!(
+        got,
+        [3.0, 6.0, 9.0, 15.0, 0.0, 1.0, 0.0, 1e9, 1.0, 7.0, 8.0, 10.0, 20.0]
+    );
+    // The read-only forms copy; the Self forms change the matrix; a string is not parsed.
+    let got = thrown_numbers(
+        "var m=new DOMMatrix(),n=m.translate(3,4);m.translateSelf(1,2);\
+         var t=0;try{new DOMMatrix('matrix(1,0,0,1,0,0)')}catch(e){t=e instanceof TypeError}\
+         throw [m.e,m.f,n.e,n.f,t].map(Number).join(' ')",
+    );
+    assert_eq!(got, [1.0, 2.0, 3.0, 4.0, 1.0]);
+    // setTransform(DOMMatrix) draws where the six numbers draw.
+    let (d, a) = js("x.setTransform(new DOMMatrix([2,0,0,3,40,50]));x.fillRect(0,0,10,10)");
+    assert_eq!(d.last_error(), None);
+    let (_, b) = js("x.setTransform(2,0,0,3,40,50);x.fillRect(0,0,10,10)");
+    assert_eq!(a.pixmap().unwrap().data(), b.pixmap().unwrap().data());
+}
+
+#[test]
 fn math_functions_stay_ordinary_writable_properties() {
     // Dweets reassign Math.cos and friends; C and T keep the functions the page started with.
     let got = thrown_numbers(
