@@ -18,9 +18,13 @@
 //! - edges are anti-aliased only when the transform rotates or skews, or the destination is
 //!   less than a pixel wide or high; an axis-aligned image covers the pixels whose centres it
 //!   covers.
+//!
+//! The common feedback case, the whole canvas scaled `source-over` with no clip or effect, is
+//! Skia's legacy bitmap shader instead, sample for sample ([`super::legacy_image`]).
 
 use super::composite::Shape;
-use super::{finite, Context};
+use super::legacy_image;
+use super::{finite, CompositeOp, Context};
 use tiny_skia::{FillRule, FilterQuality, IntRect, PathBuilder, Pattern, Rect, SpreadMode};
 
 /// A rectangle as `(left, top, width, height)` with non-negative sizes.
@@ -76,6 +80,10 @@ impl Context {
         if dst.2 == 0.0 || dst.3 == 0.0 {
             return;
         }
+        if self.draw_image_legacy(src, dst, w, h) {
+            return;
+        }
+        let Some(p) = self.pixmap() else { return };
         // The snapshot: the source pixels, rounded out to whole pixels.
         let (cx0, cy0) = (src.0.floor(), src.1.floor());
         let (cx1, cy1) = ((src.0 + src.2).ceil().min(w), (src.1 + src.3).ceil().min(h));
@@ -115,6 +123,60 @@ impl Context {
         );
         paint.anti_alias = image_antialiased(&ts, dst);
         self.composite_paint(&path, Shape::Fill(FillRule::Winding), paint, ts.to_skia());
+    }
+
+    /// The whole canvas drawn `source-over`, bilinearly, under a scale (and a translation), with
+    /// no clip, shadow or filter: Skia's legacy bitmap shader, as Chrome draws it
+    /// ([`super::legacy_image`]). False when the case is another one (nothing drawn then).
+    fn draw_image_legacy(&mut self, src: XYWH, dst: XYWH, w: f64, h: f64) -> bool {
+        let st = &self.state;
+        let m = st.transform;
+        if st.composite != CompositeOp::SourceOver
+            || st.clip.is_some()
+            || self.effects_active()
+            || !st.image_smoothing
+            || m.b != 0.0
+            || m.c != 0.0
+            || src != (0.0, 0.0, w, h)
+            || image_antialiased(&m, dst)
+        {
+            return false;
+        }
+        // Blink's rectangles in f32 (x, y, x + w, y + h), Skia's RectToRect and the CTM.
+        let (l, t) = (dst.0 as f32, dst.1 as f32);
+        let (r, b) = (l + dst.2 as f32, t + dst.3 as f32);
+        let (kx, ky) = ((r - l) / w as f32, (b - t) / h as f32);
+        let (a, d, e, f) = (m.a as f32, m.d as f32, m.e as f32, m.f as f32);
+        let total = legacy_image::ScaleTranslate {
+            sx: a * kx,
+            sy: d * ky,
+            tx: a * l + e,
+            ty: d * t + f,
+        };
+        if total.sx == 1.0 && total.sy == 1.0 {
+            return false; // a translation only: Skia may sample it otherwise
+        }
+        let (x0, x1) = (l * a + e, r * a + e);
+        let (y0, y1) = (t * d + f, b * d + f);
+        let all = [x0, x1, y0, y1, total.sx, total.sy, total.tx, total.ty];
+        if !all.iter().all(|v| v.is_finite()) || total.sx == 0.0 || total.sy == 0.0 {
+            return false;
+        }
+        let alpha = (255.0 * st.global_alpha).round().clamp(0.0, 255.0) as u8;
+        let Some(p) = self.pixmap.as_mut() else {
+            return true;
+        };
+        let round = |v: f32| (v + 0.5).floor();
+        let (cw, ch) = (p.width() as f32, p.height() as f32);
+        let (rl, rr) = (round(x0.min(x1)).max(0.0), round(x0.max(x1)).min(cw));
+        let (rt, rb) = (round(y0.min(y1)).max(0.0), round(y0.max(y1)).min(ch));
+        if !(rl < rr && rt < rb) || alpha == 0 {
+            return true;
+        }
+        let image = p.clone();
+        let rect = (rl as i32, rt as i32, rr as i32, rb as i32);
+        legacy_image::draw(p, &image, total, rect, alpha);
+        true
     }
 
     /// `x.imageSmoothingEnabled = on`: bilinear (true, the default) or nearest-neighbour

@@ -46,6 +46,7 @@ pub(crate) mod glyphs;
 mod guard;
 pub(crate) mod image;
 pub(crate) mod legacy_blend;
+mod legacy_image;
 pub(crate) mod path;
 pub(crate) mod path2d;
 pub(crate) mod rect;

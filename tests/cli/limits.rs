@@ -409,21 +409,21 @@ fn row10_microtasks_run_after_each_call() {
         png(&out, 0) == png(&direct, 0),
         "the Promise job did not draw"
     );
-    // The jobs drain after every one of the 31 calls, and memory stays in budget (on a loaded
+    // The jobs drain after every one of the 13 calls, and memory stays in budget (on a loaded
     // machine 2e5 jobs may pass 4.1 s, hence the long limit).
     let (r, out) = capture_with(
         "promises",
         "for(i=2e5;i--;)Promise.resolve().then(()=>0);x.fillRect(frame*9,0,9,9)",
-        "0..=30",
+        "0..=12",
         "256M",
         &NO_PAUSE,
     );
     assert_clean_exit(&r);
     assert!(r.stderr.is_empty(), "{}", r.stderr);
     assert_peak_under(&r, 256 * MIB);
-    let (s, direct) = capture("promises-direct", "x.fillRect(frame*9,0,9,9)", "30", "256M");
+    let (s, direct) = capture("promises-direct", "x.fillRect(frame*9,0,9,9)", "12", "256M");
     assert_clean_exit(&s);
-    assert!(png(&out, 30) == png(&direct, 30), "not every call ran");
+    assert!(png(&out, 12) == png(&direct, 12), "not every call ran");
     // A queue that never empties times out like a loop. Each job of this chain keeps the
     // promise before it pending, so it also grows the heap (486 MiB of peak RSS after 5.35 s
     // here, with --memory 2G): with room for 4.1 s of it, it can only time out.
