@@ -6,7 +6,6 @@
 
 use crate::browser;
 use std::path::PathBuf;
-use std::process::Command;
 
 #[test]
 fn hsl_colours_are_chromiums_bytes() {
@@ -14,17 +13,8 @@ fn hsl_colours_are_chromiums_bytes() {
     if !browser::ready(&root, "chromium", "hsl() colours") {
         return;
     }
-    let o = Command::new("node")
-        .arg(root.join("tests/harness/browser/colors.mjs"))
-        .arg("2000")
-        .output()
-        .expect("node runs");
-    assert!(
-        o.status.success(),
-        "colors.mjs failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let rows: Vec<[f64; 6]> = serde_json::from_slice(&o.stdout).expect("JSON rows");
+    let out = browser::harness(&root, "colors.mjs", ["2000"]);
+    let rows: Vec<[f64; 6]> = serde_json::from_slice(&out).expect("JSON rows");
     assert_eq!(rows.len(), 2000);
     let (mut random, mut edge, mut first) = (0, 0, Vec::new());
     for (i, r) in rows.iter().enumerate() {

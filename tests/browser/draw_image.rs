@@ -9,7 +9,6 @@ use crate::browser;
 use dweet::js::{JsDweet, JsOptions};
 use dweet::{Context, Dweet};
 use std::path::PathBuf;
-use std::process::Command;
 
 const PATTERN: &str = "for(var i=0;i<64;i++)for(var j=0;j<64;j++){x.fillStyle='rgb('+(i*4)+','+(j*4)+','+((i*j)%256)+')';x.fillRect(i,j,1,1)}";
 
@@ -29,17 +28,8 @@ fn draw_image_feedback_is_chromiums_pixels() {
     .iter()
     .map(|s| format!("{PATTERN};{s}"))
     .collect();
-    let o = Command::new("node")
-        .arg(root.join("tests/harness/browser/draw_image.mjs"))
-        .args(&cases)
-        .output()
-        .expect("node runs");
-    assert!(
-        o.status.success(),
-        "draw_image.mjs failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let chromium: Vec<Vec<u8>> = serde_json::from_slice(&o.stdout).expect("JSON pixels");
+    let out = browser::harness(&root, "draw_image.mjs", &cases);
+    let chromium: Vec<Vec<u8>> = serde_json::from_slice(&out).expect("JSON pixels");
     assert_eq!(chromium.len(), cases.len());
     let mut bad = Vec::new();
     for (code, want) in cases.iter().zip(&chromium) {

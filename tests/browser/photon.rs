@@ -74,18 +74,8 @@ fn compare(name: &str) {
     }
     let n = frames();
     let list: Vec<String> = (0..n).map(|f| f.to_string()).collect();
-    let o = Command::new("node")
-        .arg(root.join("tests/harness/browser/photon_check.mjs"))
-        .arg(n.to_string())
-        .arg(list.join(","))
-        .output()
-        .expect("node runs");
-    assert!(
-        o.status.success(),
-        "photon_check.mjs failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let js: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let out = browser::harness(&root, "photon_check.mjs", [n.to_string(), list.join(",")]);
+    let js: serde_json::Value = serde_json::from_slice(&out).expect("JSON");
 
     let mut d = profile.scoped(|| PhotonDweet::new(Config::default()).unwrap());
     let mut x = Context::new();

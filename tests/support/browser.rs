@@ -59,6 +59,26 @@ pub fn ready(root: &Path, browser: &str, what: &str) -> bool {
     false
 }
 
+/// Runs the harness script `tests/harness/browser/SCRIPT` with `args` in Node and returns its
+/// stdout; panics with its stderr when it fails.
+pub fn harness<I, S>(root: &Path, script: &str, args: I) -> Vec<u8>
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let o = Command::new("node")
+        .arg(root.join("tests/harness/browser").join(script))
+        .args(args)
+        .output()
+        .expect("node runs");
+    assert!(
+        o.status.success(),
+        "{script} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o.stdout
+}
+
 /// The first number in a version text ("Chromium 156.0.8078.159 built on Debian ...",
 /// "chromium 156.0.8078.159"): the major version.
 pub fn major_version(text: &str) -> Option<u32> {
