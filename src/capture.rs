@@ -28,7 +28,27 @@ pub fn frame_png(x: &Context, raw: bool) -> Result<Vec<u8>> {
     } else {
         crate::display::render_site_frame(x)
     };
-    pixmap.encode_png().context("encoding PNG")
+    encode_png(&pixmap).context("encoding PNG")
+}
+
+/// `pixmap` as PNG bytes: tiny-skia's [`tiny_skia::Pixmap::encode_png`], byte for byte. That
+/// demultiplies a copy of the pixels first; an opaque pixmap (every site-view frame: the page
+/// is white under the canvas) is its own demultiplied copy, so it is written as it is, without
+/// the 8 MB copy a 1080p frame would take.
+pub fn encode_png(pixmap: &tiny_skia::Pixmap) -> Result<Vec<u8>, png::EncodingError> {
+    if !pixmap.pixels().iter().all(|p| p.alpha() == 255) {
+        return pixmap.encode_png();
+    }
+    // The encoder settings of tiny-skia 0.12's `encode_png`.
+    let mut data = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut data, pixmap.width(), pixmap.height());
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(pixmap.data())?;
+    }
+    Ok(data)
 }
 
 /// The file name of frame `n` of dweet `name`: `NAME-000090.png`.
@@ -184,5 +204,19 @@ mod tests {
     #[test]
     fn names() {
         assert_eq!(frame_file_name("default", 90), "default-000090.png");
+    }
+
+    #[test]
+    fn png_bytes_are_tiny_skias() {
+        // An opaque pixmap takes the copy-free path, a translucent one tiny-skia's own; both
+        // must give tiny-skia's bytes.
+        let mut p = tiny_skia::Pixmap::new(37, 11).unwrap();
+        for (i, px) in p.data_mut().chunks_mut(4).enumerate() {
+            px.copy_from_slice(&[(i * 7) as u8, (i * 13) as u8, (i * 29) as u8, 255]);
+        }
+        assert_eq!(encode_png(&p).unwrap(), p.encode_png().unwrap());
+        p.data_mut()[3 + 4 * 5] = 128;
+        p.data_mut()[4 * 5] = 100;
+        assert_eq!(encode_png(&p).unwrap(), p.encode_png().unwrap());
     }
 }

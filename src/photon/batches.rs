@@ -10,10 +10,11 @@
 //! Each task hands its landings to the map's [`CellMap::prepare`] on its own thread; the map
 //! adds all of them at once ([`CellMap::add_batches`]). Counts are integers added in any order.
 
-use super::map::{Batch, CellMap};
-use super::march::{Cell, Limits};
+use super::map::{Batch, CellMap, Landings};
+use super::march::Limits;
 use super::models::chains::{self, Chains, CHAINS, CHAIN_T_STEP};
-use super::scene::Scene;
+use super::scene::{Scene, Vec3};
+use super::visible::SlotSink;
 use rayon::prelude::*;
 
 /// Photons per batch for the thread pool.
@@ -54,22 +55,57 @@ pub fn trace_chains(
     n: u64,
 ) -> (u64, u64) {
     debug_assert_eq!(state.carry.len(), CHAINS);
+    let jobs = (scene, limits, t, first, n);
     pool.install(|| {
         let grid: &dyn CellMap = map;
-        let results: Vec<(Batch, u64, u64)> = state
-            .carry
-            .par_iter_mut()
-            .enumerate()
-            .map(|(c, carry)| {
-                let photons = chains::photons_of(c, first, first + n);
-                let mut hits: Vec<Cell> = Vec::with_capacity(3 * photons as usize);
-                let ct = t + c as f64 * CHAIN_T_STEP;
-                let tally = chains::trace_chain(scene, carry, ct, photons, limits, &mut hits);
-                (grid.prepare(hits), tally.steps, tally.capped)
-            })
-            .collect();
+        let results = match grid.as_visible() {
+            // Into the slots as the photons land (no list of cells, no second pass).
+            Some(v) => group_chains(
+                &mut state.carry,
+                jobs,
+                |c| SlotSink::new(v, c),
+                SlotSink::finish,
+            ),
+            None => group_chains(&mut state.carry, jobs, Vec::with_capacity, |h| {
+                grid.prepare(h)
+            }),
+        };
         add_all(map, results)
     })
+}
+
+/// The chains of `carries` in groups of [`chains::INTERLEAVE`], each group traced side by
+/// side in one task ([`chains::trace_interleaved`]), landings into `sink(capacity)` and
+/// batched by `batch`: one batch per chain, in chain order.
+fn group_chains<L: Landings + Send>(
+    carries: &mut [Vec3],
+    (scene, limits, t, first, n): (&Scene, Limits, f64, u64, u64),
+    sink: impl Fn(usize) -> L + Sync,
+    batch: impl Fn(L) -> Batch + Sync,
+) -> Vec<(Batch, u64, u64)> {
+    carries
+        .par_chunks_mut(chains::INTERLEAVE)
+        .enumerate()
+        .flat_map_iter(|(g, carries)| {
+            let mut jobs: Vec<chains::Job<L>> = carries
+                .iter()
+                .enumerate()
+                .map(|(i, &carry)| {
+                    let c = g * chains::INTERLEAVE + i;
+                    let photons = chains::photons_of(c, first, first + n);
+                    let hits = sink(3 * photons as usize);
+                    chains::Job::new(carry, t + c as f64 * CHAIN_T_STEP, photons, hits)
+                })
+                .collect();
+            chains::trace_interleaved(scene, &mut jobs, limits);
+            for (carry, j) in carries.iter_mut().zip(&jobs) {
+                *carry = j.carry;
+            }
+            jobs.into_iter()
+                .map(|j| (batch(j.hits), j.tally.steps, j.tally.capped))
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }
 
 fn add_all(map: &mut dyn CellMap, results: Vec<(Batch, u64, u64)>) -> (u64, u64) {

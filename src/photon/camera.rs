@@ -89,8 +89,25 @@ pub fn build_from_boxes(scene: &Scene) -> CameraTable {
 /// The table from `ray(direction)` → (first solid position, tests made), rows in parallel,
 /// written in place (one allocation of the table's size, none per row).
 fn table(scene: &Scene, ray: impl Fn(Vec3) -> (Option<Vec3>, u64) + Sync) -> CameraTable {
+    let (cells, steps) = per_pixel(scene, ray, None, |c| Some(c));
+    CameraTable {
+        width: scene.width,
+        rows: scene.rows,
+        cells,
+        steps,
+    }
+}
+
+/// Each pixel's cell from `ray`, as `f(cell)` (or `none` for a ray that hit nothing), row-major,
+/// rows in parallel, and the tests made.
+fn per_pixel<T: Copy + Send + Sync>(
+    scene: &Scene,
+    ray: impl Fn(Vec3) -> (Option<Vec3>, u64) + Sync,
+    none: T,
+    f: impl Fn(Cell) -> T + Sync,
+) -> (Vec<T>, u64) {
     let (w, rows) = (scene.width, scene.rows);
-    let mut cells = vec![None; w as usize * rows as usize];
+    let mut cells = vec![none; w as usize * rows as usize];
     let steps = cells
         .par_chunks_mut(w.max(1) as usize)
         .enumerate()
@@ -99,17 +116,27 @@ fn table(scene: &Scene, ray: impl Fn(Vec3) -> (Option<Vec3>, u64) + Sync) -> Cam
             for (px, cell) in row.iter_mut().enumerate() {
                 let (hit, s) = ray(direction(scene, px as u32, py as u32));
                 steps += s;
-                *cell = hit.map(cell_of);
+                *cell = hit.map_or(none, |p| f(cell_of(p)));
             }
             steps
         })
         .sum();
-    CameraTable {
-        width: w,
-        rows,
-        cells,
-        steps,
-    }
+    (cells, steps)
+}
+
+/// [`build_from_boxes`]'s cells, each as `f(cell)` as soon as it is found (`none` for a ray
+/// that hit nothing), row-major: for a caller that keeps them smaller than the table's 16
+/// bytes a pixel, and so never holds the table.
+pub fn per_pixel_from_boxes<T: Copy + Send + Sync>(
+    scene: &Scene,
+    none: T,
+    f: impl Fn(Cell) -> T + Sync,
+) -> Vec<T> {
+    let ray = |d| {
+        let (n, tests) = first_solid_step(scene, scene.eye, d);
+        (n.map(|n| along(scene.eye, d, n)), tests)
+    };
+    per_pixel(scene, ray, none, f).0
 }
 
 /// `eye + n·d`, as the march computes it.

@@ -165,12 +165,11 @@ fn split_finish(sd: f64, sf: f64, m: u64, n: u64) -> Option<f64> {
 /// choice for speed: the relative noise of a quarter of a million slots is the whole image's
 /// to well under 1%, and the scale-15 map has millions, whose full pass cost 6 ms a refresh).
 pub const MAX_ESTIMATE_SLOTS: usize = 1 << 18;
-// (The sample is taken in blocks of 16 slots, so that it reads a part of the memory too.)
 
 /// [`split_estimate`] over slots that stand for `weights[i]` pixels each: the same sums,
 /// each slot's terms counted once per pixel that shows it (the visible map's estimate, read
 /// in slot order without gathering a count per pixel). Past [`MAX_ESTIMATE_SLOTS`], an even
-/// sample of the slots.
+/// sample of the slots ([`SlotSample`]).
 pub fn split_estimate_weighted(
     first: &[u32],
     m: u64,
@@ -178,45 +177,106 @@ pub fn split_estimate_weighted(
     n: u64,
     weights: &[u32],
 ) -> Option<f64> {
-    if m == 0 || m >= n || first.len() != all.len() || weights.len() != all.len() {
+    if first.len() != all.len() || weights.len() != all.len() {
         return None;
     }
-    let (ka, kb, kf) = (1.0 / m as f64, 1.0 / (n - m) as f64, 1.0 / n as f64);
-    let len = all.len();
-    let stride = len.div_ceil(MAX_ESTIMATE_SLOTS).max(1);
-    // Fixed chunks summed in order: the same sums for any thread count, on the caller's pool.
-    use rayon::prelude::*;
+    let sample = SlotSample::new(all.len());
+    let (mut f, mut w) = (Vec::new(), Vec::new());
+    sample.gather(first, &mut f);
+    sample.gather(weights, &mut w);
+    sample.estimate(&f, m, all, n, &w)
+}
+
+/// The slots a weighted estimate reads, in order: all of them up to [`MAX_ESTIMATE_SLOTS`],
+/// else every `stride`-th block of 16 (a cache line of counts, so that the sample reads a part
+/// of the memory too). A snapshot or a weight list keeps only these slots' values, one after
+/// the other, so at scale 15 it is an eighth of the slots' size.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+struct SlotSample {
+    /// Slots in the map.
+    len: usize,
+    /// Every `stride`-th block of 16 slots is read.
+    stride: usize,
+}
+
+impl SlotSample {
+    /// Slots summed in order per task: the same sums for any thread count.
     const CHUNK: usize = 1 << 16;
-    let parts: Vec<(f64, f64)> = (0..len.div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(len));
-            let (mut sd, mut sf) = (0.0f64, 0.0f64);
-            // Blocks of 16 slots (a cache line of counts), every `stride`-th block.
-            let mut block = (lo / 16).next_multiple_of(stride);
-            while 16 * block < hi {
-                let (from, to) = (16 * block, (16 * block + 16).min(hi));
-                for ((&a, &f), &w) in first[from..to]
-                    .iter()
-                    .zip(&all[from..to])
-                    .zip(&weights[from..to])
-                {
-                    let b = f.saturating_sub(a);
-                    let d = a as f64 * ka - b as f64 * kb;
-                    let w = w as f64;
-                    sd += w * (d * d);
-                    let e = f as f64 * kf;
-                    sf += w * (e * e);
+
+    fn new(len: usize) -> Self {
+        SlotSample {
+            len,
+            stride: len.div_ceil(MAX_ESTIMATE_SLOTS).max(1),
+        }
+    }
+
+    /// How many slots are sampled.
+    fn sampled(&self) -> usize {
+        let blocks = self.len.div_ceil(16);
+        let last = (blocks.max(1) - 1) / self.stride * self.stride; // the last sampled block
+        if blocks == 0 {
+            0
+        } else {
+            16 * (last / self.stride) + (self.len - 16 * last).min(16)
+        }
+    }
+
+    /// Where slot `s` is among the sampled slots, if it is one.
+    fn place(&self, s: usize) -> Option<usize> {
+        let block = s / 16;
+        (s < self.len && block % self.stride == 0).then(|| 16 * (block / self.stride) + s % 16)
+    }
+
+    /// The values of the sampled slots of `v` (of `self.len` slots), in order, into `out`.
+    fn gather(&self, v: &[u32], out: &mut Vec<u32>) {
+        out.clear();
+        for b in (0..self.len.div_ceil(16)).step_by(self.stride) {
+            out.extend_from_slice(&v[16 * b..(16 * b + 16).min(self.len)]);
+        }
+    }
+
+    /// [`split_estimate`]'s sums over the sampled slots: `first` and `weights` hold the sampled
+    /// slots' values ([`SlotSample::gather`]), `all` every slot's.
+    fn estimate(&self, first: &[u32], m: u64, all: &[u32], n: u64, weights: &[u32]) -> Option<f64> {
+        if m == 0 || m >= n || all.len() != self.len || first.len() != weights.len() {
+            return None;
+        }
+        let (ka, kb, kf) = (1.0 / m as f64, 1.0 / (n - m) as f64, 1.0 / n as f64);
+        let (len, stride) = (self.len, self.stride);
+        // Fixed chunks summed in order: the same sums for any thread count, on the caller's pool.
+        use rayon::prelude::*;
+        let parts: Vec<(f64, f64)> = (0..len.div_ceil(Self::CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let (lo, hi) = (c * Self::CHUNK, ((c + 1) * Self::CHUNK).min(len));
+                let (mut sd, mut sf) = (0.0f64, 0.0f64);
+                let mut block = (lo / 16).next_multiple_of(stride);
+                while 16 * block < hi {
+                    let (from, to) = (16 * block, (16 * block + 16).min(hi));
+                    // The block's place among the sampled values: every sampled block but the
+                    // last is 16 slots long.
+                    let k = 16 * (block / stride);
+                    let k = k..k + (to - from);
+                    for ((&a, &f), &w) in
+                        first[k.clone()].iter().zip(&all[from..to]).zip(&weights[k])
+                    {
+                        let b = f.saturating_sub(a);
+                        let d = a as f64 * ka - b as f64 * kb;
+                        let w = w as f64;
+                        sd += w * (d * d);
+                        let e = f as f64 * kf;
+                        sf += w * (e * e);
+                    }
+                    block += stride;
                 }
-                block += stride;
-            }
-            (sd, sf)
-        })
-        .collect();
-    let (sd, sf) = parts
-        .iter()
-        .fold((0.0, 0.0), |(a, b), &(c, d)| (a + c, b + d));
-    split_finish(sd, sf, m, n)
+                (sd, sf)
+            })
+            .collect();
+        let (sd, sf) = parts
+            .iter()
+            .fold((0.0, 0.0), |(a, b), &(c, d)| (a + c, b + d));
+        split_finish(sd, sf, m, n)
+    }
 }
 
 /// Growth in photons between two refreshes of [`HalfSplit`]'s cached estimate.
@@ -231,8 +291,10 @@ pub struct HalfSplit {
     cells: Vec<Cell>,
     /// True when the map is a visible map of the same table ([`HalfSplit::for_visible`]).
     visible: bool,
-    /// With a visible map: how many pixels read each slot. Snapshots are then the slots'
-    /// counts, and each slot's terms count once per pixel that shows it.
+    /// With a visible map: the slots the estimate reads ([`SlotSample`]), and how many pixels
+    /// read each of them. Snapshots are then those slots' counts, and each slot's terms count
+    /// once per pixel that shows it.
+    sample: SlotSample,
     weights: Vec<u32>,
     snaps: Vec<(u64, Vec<u32>)>,
     cached: Option<f64>,
@@ -240,8 +302,10 @@ pub struct HalfSplit {
 }
 
 impl HalfSplit {
-    /// Snapshots kept: at doublings, so the one nearest half the photons is among the last three.
-    pub const KEEP: usize = 3;
+    /// Snapshots kept. They are taken at doublings, so of the snapshots strictly before `n`
+    /// photons the newest is above `n/2` or the one before it is the newest at or below it:
+    /// older ones split worse (`m·(n−m)` grows with `m` up to `n/2`) and are never chosen.
+    pub const KEEP: usize = 2;
 
     /// An estimator for the pixels of `table`.
     pub fn new(table: &CameraTable) -> Self {
@@ -255,26 +319,27 @@ impl HalfSplit {
     /// [`crate::photon::visible::VisibleMap`]: it reads the counts through the map's pixel
     /// slots ([`visible_counts`]), so it keeps no cells of its own.
     pub fn for_visible(map: &crate::photon::visible::VisibleMap) -> Self {
-        let mut weights = vec![0u32; map.slot_counts().len()];
+        let sample = SlotSample::new(map.slot_counts().len());
+        let mut weights = vec![0u32; sample.sampled()];
         for &s in map.pixel_slots() {
-            if let Some(w) = weights.get_mut(s as usize) {
+            if let Some(w) = sample.place(s as usize).and_then(|k| weights.get_mut(k)) {
                 *w += 1;
             }
         }
         HalfSplit {
             visible: true,
+            sample,
             weights,
             ..Self::default()
         }
     }
 
-    /// The counts a snapshot keeps: the slots' (a copy, in order) for a visible map, else
+    /// The counts a snapshot keeps: the sampled slots' (in order) for a visible map, else
     /// each surface pixel's. `buf` is an old snapshot to reuse (no fresh pages to fault in).
     fn now_into(&self, map: &dyn CellMap, mut buf: Vec<u32>) -> Vec<u32> {
         match (self.visible, map.as_visible()) {
             (true, Some(v)) => {
-                buf.clear();
-                buf.extend_from_slice(v.slot_counts());
+                self.sample.gather(v.slot_counts(), &mut buf);
                 buf
             }
             _ => counts(&self.cells, map),
@@ -323,7 +388,8 @@ impl HalfSplit {
             .max_by_key(|s| s.0 as u128 * (emitted - s.0) as u128)?;
         match (self.visible, map.as_visible()) {
             (true, Some(v)) => {
-                split_estimate_weighted(first, *m, v.slot_counts(), emitted, &self.weights)
+                self.sample
+                    .estimate(first, *m, v.slot_counts(), emitted, &self.weights)
             }
             _ => split_estimate(first, *m, &self.now(map), emitted),
         }
@@ -378,6 +444,83 @@ mod tests {
     }
 
     #[test]
+    fn a_sample_keeps_every_stride_th_block_in_order() {
+        for len in [0, 1, 16, 17, 1 << 18, (1 << 18) + 1, 1_870_000, 2_073_601] {
+            let sample = SlotSample::new(len);
+            let v: Vec<u32> = (0..len as u32).collect();
+            let mut kept = Vec::new();
+            sample.gather(&v, &mut kept);
+            assert_eq!(kept.len(), sample.sampled(), "{len}");
+            assert!(kept.len() <= MAX_ESTIMATE_SLOTS + 16, "{len}");
+            for (k, &s) in kept.iter().enumerate() {
+                assert_eq!(sample.place(s as usize), Some(k));
+            }
+            let placed = (0..len).filter(|&s| sample.place(s).is_some()).count();
+            assert_eq!(placed, kept.len(), "{len}");
+        }
+        // Past the limit the estimate reads a sample, and it is the full sums' over it.
+        let len = 3 * MAX_ESTIMATE_SLOTS + 5;
+        let all: Vec<u32> = (0..len)
+            .map(|i| (i * 2654435761usize % 97) as u32 + 5)
+            .collect();
+        let first: Vec<u32> = all.iter().map(|&a| a / 2 + (a & 1)).collect();
+        let w: Vec<u32> = (0..len).map(|i| 1 + (i % 3) as u32).collect();
+        let sample = SlotSample::new(len);
+        let (mut f, mut ws) = (Vec::new(), Vec::new());
+        sample.gather(&first, &mut f);
+        sample.gather(&w, &mut ws);
+        let mut all_s = Vec::new();
+        sample.gather(&all, &mut all_s);
+        let expand = |v: &[u32]| -> Vec<u32> {
+            v.iter()
+                .zip(&ws)
+                .flat_map(|(&c, &k)| std::iter::repeat_n(c, k as usize))
+                .collect()
+        };
+        let a = split_estimate(&expand(&f), 1000, &expand(&all_s), 2000).unwrap();
+        let b = split_estimate_weighted(&first, 1000, &all, 2000, &w).unwrap();
+        assert!((a - b).abs() <= 1e-9 * a, "{a} {b}");
+    }
+
+    #[test]
+    fn two_snapshots_give_the_best_split_of_all() {
+        // Snapshots at doublings, photons arriving in uneven batches: the estimate from the
+        // two kept is the one from the best of every snapshot ever taken.
+        let table = CameraTable {
+            width: 3,
+            rows: 1,
+            cells: vec![Some([0, 0, 0]), Some([1, 0, 0]), Some([2, 0, 0])],
+            steps: 0,
+        };
+        let mut h = HalfSplit::new(&table);
+        let mut map = HashCells::new();
+        let mut history: Vec<(u64, Vec<u32>)> = Vec::new();
+        let (mut n, mut s) = (0u64, 7u64);
+        for _ in 0..200 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let batch = 1 + (s >> 58);
+            for _ in 0..batch {
+                n += 1;
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+                map.add([(s >> 62) as i32 % 3, 0, 0]);
+            }
+            let best = history
+                .iter()
+                .filter(|p| p.0 < n)
+                .max_by_key(|p| p.0 as u128 * (n - p.0) as u128)
+                .and_then(|(m, f)| split_estimate(f, *m, &counts(&h.cells, &map), n));
+            assert_eq!(h.estimate(&map, n), best, "at {n}");
+            h.observe(&map, n);
+            if history.last().is_none_or(|l| n >= 2 * l.0) {
+                history.push((n, counts(&h.cells, &map)));
+            }
+            assert!(h.snaps.len() <= HalfSplit::KEEP);
+        }
+    }
+
+    #[test]
     fn split_estimate_of_poisson_noise() {
         // Independent Poisson-like counts (sums of Bernoulli photons): each pixel's relative
         // error after n photons is √((1−p)/(np)); the split must find it from the run alone.
@@ -420,7 +563,7 @@ mod tests {
             h.observe(&map, n);
         }
         let kept: Vec<u64> = h.snaps.iter().map(|s| s.0).collect();
-        assert_eq!(kept, vec![16, 32, 64]);
+        assert_eq!(kept, vec![32, 64]);
         // At 64 photons the snapshot at 32 is the best split; the image is noise-free here
         // (every photon adds exactly the same), up to the alternation of the second cell.
         let e = h.estimate(&map, 64).unwrap();

@@ -177,6 +177,21 @@ pub struct Batch {
     pub skipped: u64,
 }
 
+/// Where a tracer puts its landings: a list of cells for [`CellMap::prepare`] to turn into a
+/// [`Batch`] later, or straight into a batch ([`super::visible::SlotSink`]), which spares the
+/// list and lets the look-ups run beside the tracing.
+pub trait Landings {
+    /// One landing in `cell`.
+    fn land(&mut self, cell: Cell);
+}
+
+impl Landings for Vec<Cell> {
+    #[inline(always)]
+    fn land(&mut self, cell: Cell) {
+        self.push(cell);
+    }
+}
+
 /// The largest dense grid, in bytes, before the map falls back to a hash map.
 pub const MAX_GRID_BYTES: u64 = 512 << 20;
 

@@ -106,23 +106,27 @@ impl PhotonDweet {
             .num_threads(cfg.threads)
             .build()
             .context("building the thread pool")?;
-        let table = pool.install(|| build_table(&scene));
-        let (width, rows) = (table.width, table.rows);
-        let (map, map_note): (Box<dyn CellMap>, _) = if cfg.full_map() {
-            let (lo, hi) = scene.key_bounds(cfg.rattles as f64 + 2.0);
-            map::for_bounds(lo, hi)
-        } else {
-            (Box::new(VisibleMap::new(&table)), None)
-        };
-        let half = if let Some(vm) = map.as_visible() {
-            error::HalfSplit::for_visible(vm)
-        } else {
-            error::HalfSplit::new(&table)
-        };
+        let (width, rows) = (scene.width, scene.rows);
         let kept = std::sync::OnceLock::new();
-        if map.as_visible().is_none() {
+        let (map, map_note, half): (Box<dyn CellMap>, _, _) = if cfg.full_map() {
+            let table = pool.install(|| build_table(&scene));
+            let (lo, hi) = scene.key_bounds(cfg.rattles as f64 + 2.0);
+            let (map, note) = map::for_bounds(lo, hi);
+            let half = error::HalfSplit::new(&table);
             let _ = kept.set(table);
-        }
+            (map, note, half)
+        } else {
+            // The pixels read the visible map's slots, so the table is not kept (it is rebuilt
+            // if asked for); a scaled scene's map is built without it.
+            let vm = pool.install(|| {
+                let direct = (!scene.is_dweet()).then(|| VisibleMap::from_boxes(&scene));
+                direct
+                    .flatten()
+                    .unwrap_or_else(|| VisibleMap::from_table(build_table(&scene)))
+            });
+            let half = error::HalfSplit::for_visible(&vm);
+            (Box::new(vm), None, half)
+        };
         Ok(PhotonDweet {
             cfg,
             scene,

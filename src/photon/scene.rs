@@ -49,12 +49,14 @@ impl Aabb {
     /// True when `p` is strictly inside on every axis.
     #[inline]
     pub fn contains(&self, p: Vec3) -> bool {
-        p[0] > self.lo[0]
-            && p[0] < self.hi[0]
-            && p[1] > self.lo[1]
-            && p[1] < self.hi[1]
-            && p[2] > self.lo[2]
-            && p[2] < self.hi[2]
+        // `&`, not `&&`: six comparisons and no branch (a photon's position is random, so
+        // each branch of a short-circuit would be guessed wrong half the time).
+        (p[0] > self.lo[0])
+            & (p[0] < self.hi[0])
+            & (p[1] > self.lo[1])
+            & (p[1] < self.hi[1])
+            & (p[2] > self.lo[2])
+            & (p[2] < self.hi[2])
     }
 
     fn scaled(&self, k: f64) -> Aabb {
@@ -160,7 +162,7 @@ impl Scene {
     /// Inside a surface: outside the room's air, or inside the block (float comparisons).
     #[inline]
     pub fn solid(&self, p: Vec3) -> bool {
-        !self.room.contains(p) || self.block.contains(p)
+        !self.room.contains(p) | self.block.contains(p)
     }
 
     /// The bounds of the cells photons can reach with at most `depth` units of penetration,

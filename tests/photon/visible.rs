@@ -151,51 +151,58 @@ fn chains_converge_to_the_replays_image() {
     assert!((a / b - 1.0).abs() < 0.01, "{a} {b}");
 }
 
-/// Peak resident memory of a scale-15 run, in MiB, from a child process: this test binary run
-/// again with `DWEET_RSS_CHILD` set, tracing and drawing at scale 15 and printing its `VmHWM`.
+/// Peak resident memory of a scale-15 run, in MiB, from a child process per model: this test
+/// binary run again with `DWEET_RSS_CHILD` set to the model, tracing and drawing at scale 15
+/// and printing its `VmHWM`.
 #[test]
-fn scale_15_peak_rss_is_under_160_mib() {
-    if std::env::var_os("DWEET_RSS_CHILD").is_some() {
-        return rss_child();
+fn scale_15_peak_rss_is_under_80_mib() {
+    if let Some(model) = std::env::var_os("DWEET_RSS_CHILD") {
+        return rss_child(model.to_str().unwrap());
     }
-    let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args([
-            "--exact",
-            "visible::scale_15_peak_rss_is_under_160_mib",
-            "--nocapture",
-            "--test-threads",
-            "1",
-        ])
-        .env("DWEET_RSS_CHILD", "1")
-        .output()
-        .expect("running the child");
-    let text =
-        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{text}");
-    let mib: f64 = text
-        .split("peak rss MiB: ")
-        .nth(1)
-        .and_then(|v| v.split_whitespace().next()?.parse().ok())
-        .unwrap_or_else(|| panic!("no figure in {text}"));
-    eprintln!("scale 15 peak RSS: {mib:.0} MiB");
-    // A full dense map at scale 15 would be 2187 MiB (and the hash map it fell back to, more).
-    // Measured here: 184 to 206 MiB before the camera table was written in place and the
-    // estimator stopped keeping surface cells beside the visible map; 128 to 136 MiB after
-    // (2026-12-18, 2 cores); 120 to 122 MiB once the dweet dropped its camera table beside a
-    // visible map (2026-12-23). CI has read up to 22 MiB more than this machine for the same
-    // build (the allocator's arenas vary by run and machine), hence the margin.
-    assert!(mib < 160.0, "peak RSS {mib:.0} MiB at scale 15");
+    for model in ["fast", "chains"] {
+        let out = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--exact",
+                "visible::scale_15_peak_rss_is_under_80_mib",
+                "--nocapture",
+                "--test-threads",
+                "1",
+            ])
+            .env("DWEET_RSS_CHILD", model)
+            .output()
+            .expect("running the child");
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{text}");
+        let mib: f64 = text
+            .split("peak rss MiB: ")
+            .nth(1)
+            .and_then(|v| v.split_whitespace().next()?.parse().ok())
+            .unwrap_or_else(|| panic!("no figure in {text}"));
+        eprintln!("scale 15 peak RSS, {model}: {mib:.0} MiB");
+        // A full dense map at scale 15 would be 2187 MiB (and the hash map it fell back to,
+        // more). The map and the estimator hold 38 MB (12-byte rows, 2-byte X keys, a sample
+        // of the slots in the snapshots), the canvas 8 MB, and the camera table is never
+        // built. Measured here (2026-12-24, 2 cores, this debug test build): 56 MiB for
+        // fast and 53 for chains, three runs each; 120 to 122 MiB for both in one process,
+        // with 20-byte rows, 4-byte keys and whole snapshots, before. CI has read up to 22
+        // MiB more than this machine for the same build (the allocator's arenas vary by run
+        // and machine), hence the margin.
+        assert!(mib < 80.0, "peak RSS {mib:.0} MiB at scale 15 ({model})");
+    }
 }
 
-fn rss_child() {
-    for model in ["fast", "chains"] {
-        let (d, _) = run(
-            cfg(&[("model", model), ("scale", "15"), ("photons", "400000")]),
-            3,
-            0.0,
-        );
-        assert_eq!(d.map().kind(), "visible cells");
-    }
+fn rss_child(model: &str) {
+    let (d, _) = run(
+        cfg(&[("model", model), ("scale", "15"), ("photons", "400000")]),
+        3,
+        0.0,
+    );
+    assert_eq!(d.map().kind(), "visible cells");
+    // The map itself: 35.4 MB at scale 15 (47.6 MB with 20-byte rows and 4-byte X keys).
+    let bytes = d.map().as_visible().unwrap().heap_bytes();
+    println!("map bytes: {bytes}");
+    assert!(bytes < 37_000_000, "the visible map holds {bytes} bytes");
     let status = std::fs::read_to_string("/proc/self/status").unwrap();
     let kib: f64 = status
         .lines()

@@ -25,6 +25,7 @@
 
 use super::replay::{prng, FIRST_STEP};
 use super::Stepper;
+use crate::photon::map::Landings;
 use crate::photon::march::{cell_of, Cell, Limits};
 use crate::photon::scene::{Scene, Vec3};
 
@@ -88,15 +89,77 @@ pub fn trace_chain(
     limits: Limits,
     hits: &mut Vec<Cell>,
 ) -> Tally {
-    let mut tally = Tally::default();
-    let mut m = ChainStep { t };
-    for _ in 0..photons {
-        let (steps, capped, end) = fly(scene, &mut m, scene.light, *carry, limits, hits);
-        tally.steps += steps;
-        tally.capped += capped as u64;
-        *carry = if capped { FIRST_STEP } else { end };
+    let mut job = Job::new(*carry, t, photons, std::mem::take(hits));
+    trace_interleaved(scene, std::slice::from_mut(&mut job), limits);
+    *carry = job.carry;
+    *hits = job.hits;
+    job.tally
+}
+
+/// Chains [`trace_interleaved`] traces side by side in one task.
+pub const INTERLEAVE: usize = 4;
+
+/// One chain's share of a call: its photons still to trace, from its carried step, and what
+/// they did; its landings go to `L`.
+#[derive(Debug, Clone)]
+pub struct Job<L> {
+    /// The step the chain's next photon starts with.
+    pub carry: Vec3,
+    /// The chain's clock.
+    pub t: f64,
+    /// Photons left to trace.
+    pub left: u64,
+    /// The landings so far, in the chain's order.
+    pub hits: L,
+    /// The steps and caps so far.
+    pub tally: Tally,
+    photon: Photon,
+}
+
+impl<L: Landings> Job<L> {
+    /// A chain with `photons` photons to trace from `carry` at clock `t`, its landings
+    /// going to `hits`.
+    pub fn new(carry: Vec3, t: f64, photons: u64, hits: L) -> Job<L> {
+        Job {
+            carry,
+            t,
+            left: photons,
+            hits,
+            tally: Tally::default(),
+            photon: Photon::default(),
+        }
     }
-    tally
+}
+
+/// Traces every job's photons, each job in its own photon order, taking one leg (a flight and
+/// the landings at its end) of each unfinished job in turn. A chain's photons depend on each
+/// other through its carried step and its landings' feedback, so one chain alone keeps a core
+/// waiting on one long dependency; the legs of different chains are independent, and the
+/// core overlaps them. Each job's hits, carry and tally are exactly what tracing it alone
+/// gives (tested), whatever the jobs beside it.
+pub fn trace_interleaved<L: Landings>(scene: &Scene, jobs: &mut [Job<L>], limits: Limits) {
+    for j in jobs.iter_mut().filter(|j| j.left > 0) {
+        j.photon = Photon::start(scene, j.carry);
+    }
+    loop {
+        let mut busy = false;
+        for j in jobs.iter_mut().filter(|j| j.left > 0) {
+            busy = true;
+            let mut m = ChainStep { t: j.t };
+            if let Some((capped, end)) = leg(scene, &mut m, &mut j.photon, limits, &mut j.hits) {
+                j.tally.steps += j.photon.steps;
+                j.tally.capped += capped as u64;
+                j.carry = if capped { FIRST_STEP } else { end };
+                j.left -= 1;
+                if j.left > 0 {
+                    j.photon = Photon::start(scene, j.carry);
+                }
+            }
+        }
+        if !busy {
+            return;
+        }
+    }
 }
 
 /// The replay's redirect with a chain's clock.
@@ -117,64 +180,108 @@ fn advance(p: Vec3, s: Vec3, k: f64) -> Vec3 {
     [p[0] + k * s[0], p[1] + k * s[1], p[2] + k * s[2]]
 }
 
+/// A photon on its way: where it is, its step, the steps it has taken, and whether it is in
+/// the air (it leaves the light inside a wall if the light is in one).
+#[derive(Debug, Clone, Copy, Default)]
+struct Photon {
+    p: Vec3,
+    s: Vec3,
+    steps: u64,
+    in_air: bool,
+}
+
+impl Photon {
+    fn start(scene: &Scene, s: Vec3) -> Photon {
+        Photon {
+            p: scene.light,
+            s,
+            steps: 0,
+            in_air: !scene.solid(scene.light),
+        }
+    }
+}
+
 /// One photon of a chain from `p` with step `s`: flights solved as [`super::fast::fly`]
 /// solves them, and at every landing (the last one too, as the march does) the step
 /// redirected. Returns the steps, whether the cap stopped it, and the step it ends with.
-#[inline]
+#[cfg(test)]
 fn fly(
     scene: &Scene,
     m: &mut impl Stepper,
-    mut p: Vec3,
-    mut s: Vec3,
+    p: Vec3,
+    s: Vec3,
     limits: Limits,
     hits: &mut Vec<Cell>,
 ) -> (u64, bool, Vec3) {
-    let max = limits.max_steps as f64;
-    let mut steps = 0u64;
-    let mut in_air = !scene.solid(p);
+    let mut ph = Photon {
+        p,
+        s,
+        steps: 0,
+        in_air: !scene.solid(p),
+    };
     loop {
-        let inv = s.map(|v| 1.0 / v);
-        let mut k = if in_air {
-            super::fast::first_landing(scene, p, inv)
-        } else {
-            1.0
-        };
-        in_air = true;
-        if !(k <= max - steps as f64) {
-            return (limits.max_steps, true, s);
+        if let Some((capped, end)) = leg(scene, m, &mut ph, limits, hits) {
+            return (ph.steps, capped, end);
         }
-        let mut q = advance(p, s, k);
-        if !scene.solid(q) {
-            steps += k as u64;
-            p = q;
-            continue;
-        }
-        if k > 1.0 {
-            let before = advance(p, s, k - 1.0);
-            if scene.solid(before) {
-                (k, q) = (k - 1.0, before);
-            }
-        }
-        steps += k as u64;
-        let mut r = 1u32;
-        loop {
-            hits.push(cell_of(q));
-            s = m.redirect(q, s);
-            if r > limits.rattles {
-                return (steps, false, s);
-            }
-            if steps >= limits.max_steps {
-                return (steps, true, s);
-            }
-            q = advance(q, s, 1.0);
-            steps += 1;
-            if !scene.solid(q) {
-                break;
-            }
-            r += 1;
-        }
-        p = q;
     }
+}
+
+/// One leg of a photon: its flight to the next landing, solved as [`super::fast::fly`]
+/// solves it, and the landings there (the last one too, as the march does), each
+/// redirecting the step. `Some((capped, end step))` when the photon is done: absorbed after
+/// [`Limits::rattles`] landings in a row, or stopped by the step cap.
+#[inline(always)]
+fn leg(
+    scene: &Scene,
+    m: &mut impl Stepper,
+    ph: &mut Photon,
+    limits: Limits,
+    hits: &mut impl Landings,
+) -> Option<(bool, Vec3)> {
+    let max = limits.max_steps as f64;
+    let inv = ph.s.map(|v| 1.0 / v);
+    let mut k = if ph.in_air {
+        super::fast::first_landing(scene, ph.p, inv)
+    } else {
+        1.0
+    };
+    ph.in_air = true;
+    if !(k <= max - ph.steps as f64) {
+        ph.steps = limits.max_steps;
+        return Some((true, ph.s));
+    }
+    let mut q = advance(ph.p, ph.s, k);
+    if !scene.solid(q) {
+        ph.steps += k as u64;
+        ph.p = q;
+        return None;
+    }
+    if k > 1.0 {
+        let before = advance(ph.p, ph.s, k - 1.0);
+        if scene.solid(before) {
+            (k, q) = (k - 1.0, before);
+        }
+    }
+    ph.steps += k as u64;
+    let mut r = 1u32;
+    loop {
+        hits.land(cell_of(q));
+        ph.s = m.redirect(q, ph.s);
+        if r > limits.rattles {
+            return Some((false, ph.s));
+        }
+        if ph.steps >= limits.max_steps {
+            return Some((true, ph.s));
+        }
+        q = advance(q, ph.s, 1.0);
+        ph.steps += 1;
+        if !scene.solid(q) {
+            break;
+        }
+        r += 1;
+    }
+    ph.p = q;
+    None
 }
 
 #[cfg(test)]
@@ -196,6 +303,29 @@ mod tests {
                     "{from}..{to} chain {c}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn interleaved_chains_are_each_chain_alone() {
+        // Four chains side by side, with different photon counts (one with none) and clocks:
+        // each gets the hits, carry and tally of tracing it alone.
+        let scene = Scene::scaled(2).unwrap();
+        let limits = Limits::default();
+        let starts = [FIRST_STEP, [0.3, -0.7, 0.11], [-0.9, 0.05, 0.4], FIRST_STEP];
+        let photons = [200, 0, 173, 5];
+        let mut jobs: Vec<Job<Vec<Cell>>> = (0..4)
+            .map(|c| Job::new(starts[c], 7.5 + 1000.0 * c as f64, photons[c], Vec::new()))
+            .collect();
+        trace_interleaved(&scene, &mut jobs, limits);
+        for c in 0..4 {
+            let (mut carry, mut hits) = (starts[c], Vec::new());
+            let t = 7.5 + 1000.0 * c as f64;
+            let tally = trace_chain(&scene, &mut carry, t, photons[c], limits, &mut hits);
+            assert_eq!((jobs[c].carry, jobs[c].tally), (carry, tally), "chain {c}");
+            assert_eq!(jobs[c].hits, hits, "chain {c}");
+            assert_eq!(jobs[c].left, 0);
+            assert_eq!(hits.is_empty(), photons[c] == 0);
         }
     }
 
