@@ -237,8 +237,8 @@ impl DweetFlags {
     }
 }
 
-/// True when the environment variable `DWEET_FAST_SCALAR` is set (non-empty): the fast model
-/// then runs photon by photon instead of in AVX2 lanes (the photon setting `scalar`). The
+/// True when the environment variable `DWEET_FAST_SCALAR` is set (non-empty): the fast and
+/// chains models then run without AVX2 lanes (the photon setting `scalar`). The
 /// binary reads it; the library never reads the environment.
 pub fn fast_scalar_from_env() -> bool {
     std::env::var_os("DWEET_FAST_SCALAR").is_some_and(|v| !v.is_empty())

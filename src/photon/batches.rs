@@ -50,12 +50,12 @@ pub fn trace_chains(
     pool: &rayon::ThreadPool,
     map: &mut dyn CellMap,
     state: &mut Chains,
-    (scene, limits, t): (&Scene, Limits, f64),
+    (scene, limits, t, scalar): (&Scene, Limits, f64, bool),
     first: u64,
     n: u64,
 ) -> (u64, u64) {
     debug_assert_eq!(state.carry.len(), CHAINS);
-    let jobs = (scene, limits, t, first, n);
+    let jobs = (scene, limits, t, first, n, scalar);
     pool.install(|| {
         let grid: &dyn CellMap = map;
         let results = match grid.as_visible() {
@@ -75,11 +75,12 @@ pub fn trace_chains(
 }
 
 /// The chains of `carries` in groups of [`chains::INTERLEAVE`], each group traced side by
-/// side in one task ([`chains::trace_interleaved`]), landings into `sink(capacity)` and
-/// batched by `batch`: one batch per chain, in chain order.
+/// side in one task (in AVX2 lanes, [`super::models::chains_x4`], unless the CPU lacks them or
+/// `scalar` is asked for; else [`chains::trace_interleaved`]: the same landings either way),
+/// landings into `sink(capacity)` and batched by `batch`: one batch per chain, in chain order.
 fn group_chains<L: Landings + Send>(
     carries: &mut [Vec3],
-    (scene, limits, t, first, n): (&Scene, Limits, f64, u64, u64),
+    (scene, limits, t, first, n, scalar): (&Scene, Limits, f64, u64, u64, bool),
     sink: impl Fn(usize) -> L + Sync,
     batch: impl Fn(L) -> Batch + Sync,
 ) -> Vec<(Batch, u64, u64)> {
@@ -97,7 +98,14 @@ fn group_chains<L: Landings + Send>(
                     chains::Job::new(carry, t + c as f64 * CHAIN_T_STEP, photons, hits)
                 })
                 .collect();
-            chains::trace_interleaved(scene, &mut jobs, limits);
+            #[cfg(target_arch = "x86_64")]
+            let lanes = !scalar && super::models::chains_x4::trace(scene, &mut jobs, limits);
+            #[cfg(not(target_arch = "x86_64"))]
+            let lanes = false;
+            if !lanes {
+                let _ = scalar;
+                chains::trace_interleaved(scene, &mut jobs, limits);
+            }
             for (carry, j) in carries.iter_mut().zip(&jobs) {
                 *carry = j.carry;
             }

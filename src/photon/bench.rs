@@ -111,9 +111,11 @@ pub struct BenchResult {
     /// matter here.
     pub target_features: Vec<&'static str>,
     /// The tracing loop that ran, chosen at run time: for `fast`, [`fast::kernel`]
-    /// (`"fast_x4 (AVX2 lanes)"` or `"fast (photon by photon)"`); else the model's name.
+    /// (`"fast_x4 (AVX2 lanes)"` or `"fast (photon by photon)"`), for `chains`,
+    /// [`chains::kernel`]; else the model's name.
     ///
     /// [`fast::kernel`]: crate::photon::models::fast::kernel
+    /// [`chains::kernel`]: crate::photon::models::chains::kernel
     pub kernel: &'static str,
 }
 
@@ -289,6 +291,7 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchResult> {
         target_features: target_features(),
         kernel: match cfg.model {
             ModelKind::Fast => crate::photon::models::fast::kernel(cfg.scalar),
+            ModelKind::Chains => crate::photon::models::chains::kernel(cfg.scalar),
             m => m.name(),
         },
     })

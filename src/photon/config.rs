@@ -98,7 +98,8 @@ pub struct Config {
     /// `map`: `auto` or `full`. Default: auto.
     pub map: MapChoice,
     /// `scalar` (set by the host, e.g. from `DWEET_FAST_SCALAR`): the fast model runs photon
-    /// by photon instead of in AVX2 lanes. Default: false.
+    /// by photon and the chains model a leg at a time, instead of in AVX2 lanes (the same
+    /// pixels). Default: false.
     pub scalar: bool,
 }
 

@@ -228,7 +228,7 @@ impl PhotonDweet {
                 &self.pool,
                 self.map.as_mut(),
                 &mut self.chains,
-                (&scene, limits, self.replay.t),
+                (&scene, limits, self.replay.t, self.cfg.scalar),
                 first,
                 n,
             ),

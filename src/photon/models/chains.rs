@@ -22,6 +22,11 @@
 //!
 //! A chain whose photon is capped (a step of nearly zero) restarts from the first step, as the
 //! replay does.
+//!
+//! **Speed.** Chains go in groups of four to a task. With AVX2, a group runs in the four
+//! lanes of [`super::chains_x4`]; without, [`trace_interleaved`] takes one leg of each chain
+//! in turn. Both give each chain exactly the landings, carry and tally of tracing it alone
+//! (tested), so the pixels do not depend on the CPU or the thread count.
 
 use super::replay::{prng, FIRST_STEP};
 use super::Stepper;
@@ -96,7 +101,18 @@ pub fn trace_chain(
     job.tally
 }
 
-/// Chains [`trace_interleaved`] traces side by side in one task.
+/// Which loop traces the chains on this machine: `"chains_x4 (AVX2 lanes)"` or `"chains
+/// (four legs in turn)"` (no AVX2, or `scalar` asked for). Printed by `dweet bench`.
+pub fn kernel(scalar: bool) -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    if !scalar && super::chains_x4::available() {
+        return "chains_x4 (AVX2 lanes)";
+    }
+    let _ = scalar;
+    "chains (four legs in turn)"
+}
+
+/// Chains traced side by side in one task ([`trace_interleaved`], or four AVX2 lanes).
 pub const INTERLEAVE: usize = 4;
 
 /// One chain's share of a call: its photons still to trace, from its carried step, and what

@@ -151,10 +151,12 @@ macro_rules! three {
     };
 }
 
+pub(super) use three;
+
 /// Four f64 lanes in memory, aligned for AVX loads.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(32))]
-struct F4([f64; 4]);
+pub(super) struct F4(pub(super) [f64; 4]);
 
 /// Four u64 lanes in memory.
 #[derive(Debug, Clone, Copy, Default)]
@@ -163,7 +165,7 @@ struct U4([u64; 4]);
 
 #[inline]
 #[target_feature(enable = "avx2")]
-fn store(v: &mut F4, x: __m256d) {
+pub(super) fn store(v: &mut F4, x: __m256d) {
     // SAFETY: as in `load`.
     unsafe { _mm256_store_pd(v.0.as_mut_ptr(), x) }
 }
@@ -178,14 +180,14 @@ fn store_u(v: &mut U4, x: __m256i) {
 /// `m ? a : b` per lane.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn pick(m: __m256d, a: __m256d, b: __m256d) -> __m256d {
+pub(super) fn pick(m: __m256d, a: __m256d, b: __m256d) -> __m256d {
     _mm256_blendv_pd(b, a, m)
 }
 
 /// Rust's `f64::min` per lane: a NaN operand gives the other one.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn min(a: __m256d, b: __m256d) -> __m256d {
+pub(super) fn min(a: __m256d, b: __m256d) -> __m256d {
     // minpd gives its second operand when either is NaN: right for a NaN `a`, and fixed up
     // here for a NaN `b`.
     pick(_mm256_cmp_pd(b, b, _CMP_UNORD_Q), a, _mm256_min_pd(a, b))
@@ -194,19 +196,19 @@ fn min(a: __m256d, b: __m256d) -> __m256d {
 /// Rust's `f64::max` per lane.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn max(a: __m256d, b: __m256d) -> __m256d {
+pub(super) fn max(a: __m256d, b: __m256d) -> __m256d {
     pick(_mm256_cmp_pd(b, b, _CMP_UNORD_Q), a, _mm256_max_pd(a, b))
 }
 
 #[inline]
 #[target_feature(enable = "avx2")]
-fn splat(v: f64) -> __m256d {
+pub(super) fn splat(v: f64) -> __m256d {
     _mm256_set1_pd(v)
 }
 
 #[inline]
 #[target_feature(enable = "avx2")]
-fn any(m: __m256d) -> bool {
+pub(super) fn any(m: __m256d) -> bool {
     _mm256_movemask_pd(m) != 0
 }
 
@@ -299,9 +301,27 @@ fn sphere(s: &mut [__m256i; 4], need: __m256d) -> [__m256d; 3] {
 
 /// The scene's boxes as lane constants.
 #[derive(Clone, Copy)]
-struct Boxes {
+pub(super) struct Boxes {
     room: [[__m256d; 3]; 2],
     block: [[__m256d; 3]; 2],
+}
+
+impl Boxes {
+    /// The boxes of `scene`.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) fn of(scene: &Scene) -> Boxes {
+        Boxes {
+            room: [
+                three!(|a| splat(scene.room.lo[a])),
+                three!(|a| splat(scene.room.hi[a])),
+            ],
+            block: [
+                three!(|a| splat(scene.block.lo[a])),
+                three!(|a| splat(scene.block.hi[a])),
+            ],
+        }
+    }
 }
 
 /// Strictly inside a box on every axis (a NaN coordinate is not).
@@ -319,7 +339,7 @@ fn inside(p: &[__m256d; 3], b: &[[__m256d; 3]; 2]) -> __m256d {
 /// [`Scene::solid`] per lane.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn solid(p: &[__m256d; 3], bx: &Boxes) -> __m256d {
+pub(super) fn solid(p: &[__m256d; 3], bx: &Boxes) -> __m256d {
     _mm256_or_pd(
         _mm256_andnot_pd(
             inside(p, &bx.room),
@@ -332,7 +352,7 @@ fn solid(p: &[__m256d; 3], bx: &Boxes) -> __m256d {
 /// [`fast::first_landing`](super::fast::first_landing) per lane.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn first_landing(p: &[__m256d; 3], inv: &[__m256d; 3], bx: &Boxes) -> __m256d {
+pub(super) fn first_landing(p: &[__m256d; 3], inv: &[__m256d; 3], bx: &Boxes) -> __m256d {
     let mut exit = splat(f64::INFINITY);
     let (mut near, mut far) = (splat(f64::NEG_INFINITY), splat(f64::INFINITY));
     for a in 0..3 {
@@ -361,13 +381,13 @@ fn first_landing(p: &[__m256d; 3], inv: &[__m256d; 3], bx: &Boxes) -> __m256d {
 /// `p + k·s` per lane and axis.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn advance(p: &[__m256d; 3], s: &[__m256d; 3], k: __m256d) -> [__m256d; 3] {
+pub(super) fn advance(p: &[__m256d; 3], s: &[__m256d; 3], k: __m256d) -> [__m256d; 3] {
     three!(|a| _mm256_add_pd(p[a], _mm256_mul_pd(k, s[a])))
 }
 
 #[inline]
 #[target_feature(enable = "avx2")]
-fn pick3(m: __m256d, a: &[__m256d; 3], b: &[__m256d; 3]) -> [__m256d; 3] {
+pub(super) fn pick3(m: __m256d, a: &[__m256d; 3], b: &[__m256d; 3]) -> [__m256d; 3] {
     three!(|i| pick(m, a[i], b[i]))
 }
 
@@ -396,16 +416,7 @@ fn run(scene: &Scene, seed: u64, from: u64, to: u64, limits: Limits, out: &mut O
     if from >= to {
         return Tally::default();
     }
-    let bx = Boxes {
-        room: [
-            three!(|a| splat(scene.room.lo[a])),
-            three!(|a| splat(scene.room.hi[a])),
-        ],
-        block: [
-            three!(|a| splat(scene.block.lo[a])),
-            three!(|a| splat(scene.block.hi[a])),
-        ],
-    };
+    let bx = Boxes::of(scene);
     let light = three!(|a| splat(scene.light[a]));
     let (max_steps, rattles) = (splat(limits.max_steps as f64), splat(limits.rattles as f64));
     let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
@@ -605,7 +616,7 @@ fn gather(rng: &mut [__m256i; 4], seeds: &[[u64; 4]], at: __m256i, m: __m256d) {
 /// `|v|` per lane.
 #[inline]
 #[target_feature(enable = "avx2")]
-fn abs(v: __m256d) -> __m256d {
+pub(super) fn abs(v: __m256d) -> __m256d {
     _mm256_andnot_pd(splat(-0.0), v)
 }
 

@@ -6,7 +6,8 @@
 //!   photon's X; the step a photon ends with is the next photon's first step.
 //! - [`chains`]: the replay's physics (the same cube step, cycling and feedback PRNG) in
 //!   independent chains, one per slice of the photons, each with its own `t` offset, traced on
-//!   every core with flights solved in closed form: the dweet's own look, fast.
+//!   every core with flights solved in closed form: the dweet's own look, fast. [`chains_x4`]
+//!   runs four chains at a time in AVX2 lanes when the CPU has them, with the same landings.
 //! - [`cube`]: a fresh point in the cube [-1,1)³ at each landing, from a good PRNG seeded per
 //!   photon: the dweet's step shape without its shortcuts.
 //! - [`ideal`]: a unit step in a uniformly random direction, with a uniformly random depth at
@@ -20,6 +21,8 @@
 //! Comparing them measures what each shortcut costs (`dweet brdf`).
 
 pub mod chains;
+#[cfg(target_arch = "x86_64")]
+pub mod chains_x4;
 pub mod cube;
 pub mod fast;
 #[cfg(target_arch = "x86_64")]
