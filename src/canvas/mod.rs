@@ -164,8 +164,22 @@ impl Context {
         self.resize(self.width, h);
     }
 
+    /// `c.width = v` for a host pass that then writes every pixel of the bitmap itself (the
+    /// photon dweet's pixel pass): the same reset of the state and, at a new size, the same
+    /// fresh bitmap, but at the same size the old pixels are left for the caller to overwrite,
+    /// sparing the clear (an 8 MB write at 1920x1080). A dweet's own `c.width = v` always
+    /// clears ([`set_canvas_width`](Self::set_canvas_width)).
+    pub fn set_canvas_width_to_overwrite(&mut self, v: f64) {
+        let w = idl_dimension(v, 300);
+        self.resize_with(w, self.height, false);
+    }
+
     /// Sets both sizes at once with one reset (the site's restart runs both assignments).
     pub fn resize(&mut self, width: u32, height: u32) {
+        self.resize_with(width, height, true);
+    }
+
+    fn resize_with(&mut self, width: u32, height: u32, clear: bool) {
         self.width = width.min(i32::MAX as u32);
         self.height = height.min(i32::MAX as u32);
         let area = self.width as u64 * self.height as u64;
@@ -174,7 +188,9 @@ impl Context {
             // The same size again (`c.width=c.width`, each frame of most dweets): the bitmap
             // is cleared in place, as a new one would be, without a fresh allocation whose
             // pages fault in on first touch (8 MB at 1920x1080).
-            clear_bitmap(p);
+            if clear {
+                clear_bitmap(p);
+            }
             self.state = DrawState::default();
             self.stack.clear();
             self.path = self.path.emptied();
@@ -359,6 +375,24 @@ mod tests {
         assert_eq!(x.canvas_width(), 1920);
         assert_eq!(x.state().fill, DrawState::default().fill);
         assert!(x.stack.is_empty());
+        assert!(x.pixmap().unwrap().pixels().iter().all(|p| p.alpha() == 0));
+    }
+
+    #[test]
+    fn a_width_to_overwrite_resets_all_but_the_pixels() {
+        let mut x = Context::new();
+        x.set_fill_style("red");
+        x.fill_rect(0.0, 0.0, 10.0, 10.0);
+        x.translate(5.0, 5.0);
+        x.save();
+        // The same size: the state is reset, the pixels are left for the caller.
+        x.set_canvas_width_to_overwrite(1920.0);
+        assert_eq!(x.state().fill, DrawState::default().fill);
+        assert!(x.stack.is_empty());
+        assert_eq!(x.pixmap().unwrap().pixel(3, 3).unwrap().alpha(), 255);
+        // A new size: a fresh, clear bitmap, as `c.width` gives.
+        x.set_canvas_width_to_overwrite(640.0);
+        assert_eq!(x.canvas_width(), 640);
         assert!(x.pixmap().unwrap().pixels().iter().all(|p| p.alpha() == 0));
     }
 

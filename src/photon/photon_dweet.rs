@@ -405,7 +405,7 @@ impl PhotonDweet {
     /// then writes every pixel from the map with the tone curve (what a frame draws after
     /// tracing, outside the JavaScript-exact path).
     pub fn draw_pixels(&self, x: &mut Context) {
-        x.set_canvas_width(self.scene.width as f64);
+        x.set_canvas_width_to_overwrite(self.scene.width as f64);
         x.set_style("filter:invert(1");
         self.draw(x);
     }
@@ -426,6 +426,10 @@ impl PhotonDweet {
         let alpha = AlphaTable::new(&self.cfg.tone, self.emitted, self.scene.scale);
         let px = x.pixels_mut();
         let n = (w * rows).min(px.len()) / w.max(1) * w;
+        // Below the table's rows (the dweet's 128x72 image on a taller canvas), transparent:
+        // with the pixels written here, every pixel of the canvas is, cleared or not before.
+        let clear = tiny_skia::PremultipliedColorU8::TRANSPARENT;
+        px[n..].fill(clear);
         let px = &mut px[..n];
         let vm = self.map.as_visible();
         let chunk = w * 8;
@@ -435,7 +439,6 @@ impl PhotonDweet {
             Some(&a) => a,
             None => alpha.alpha(count),
         };
-        let clear = tiny_skia::PremultipliedColorU8::TRANSPARENT;
         let shades: [tiny_skia::PremultipliedColorU8; 256] = std::array::from_fn(|a| {
             tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a as u8).unwrap_or(clear)
         });
@@ -521,11 +524,17 @@ impl Dweet for PhotonDweet {
         let start = Instant::now();
         self.traced = Duration::ZERO;
         // c.width&=i=8320 (1920 & 8320 = 128), or the scaled width; either clears the canvas.
-        if self.scene.scale == 1 {
-            let w = march::to_int32(x.canvas_width() as f64) & 8320;
-            x.set_canvas_width(w as f64);
+        // Outside the JavaScript's own frame, the pixel pass writes every pixel, so the clear
+        // is left to it.
+        let w = if self.scene.scale == 1 {
+            (march::to_int32(x.canvas_width() as f64) & 8320) as f64
         } else {
-            x.set_canvas_width(self.scene.width as f64);
+            self.scene.width as f64
+        };
+        if self.budget.is_none() && self.cfg.is_js_exact() && self.scene.is_dweet() {
+            x.set_canvas_width(w);
+        } else {
+            x.set_canvas_width_to_overwrite(w);
         }
         x.set_style("filter:invert(1"); // c.style='filter:invert(1'
         if t == 0.0 {
@@ -534,7 +543,10 @@ impl Dweet for PhotonDweet {
         }
         self.replay.t = t;
         if x.canvas_width() != self.width {
-            return; // someone else resized the canvas: nothing to draw into
+            // Someone else resized the canvas: nothing to draw into, but cleared, as `c.width`
+            // clears it.
+            x.set_canvas_width(w);
+            return;
         }
         let before = self.emitted;
         match self.budget {

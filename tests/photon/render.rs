@@ -162,3 +162,25 @@ fn light_reaching_the_floors_edges() {
     }
     assert!(ratios[0] > ratios[1] + 0.03, "{ratios:?}");
 }
+
+/// The pixel pass writes every pixel of the canvas itself (the canvas is not cleared for it
+/// first): drawn over a canvas full of paint, a frame is the frame drawn on a fresh one, at
+/// the dweet's 128-wide canvas (72 rows drawn, the rest transparent) and at a scale.
+#[test]
+fn the_pixel_pass_leaves_nothing_of_the_last_frame() {
+    for c in [
+        cfg(&[("model", "fast")]),
+        cfg(&[("model", "chains"), ("scale", "3")]),
+    ] {
+        let (_, fresh) = run(c.clone(), 2);
+        let mut x = Context::new();
+        let (mut e, _) = run(c, 1);
+        // The same size as the dweet's canvas, painted all over.
+        x.set_canvas_width(fresh.canvas_width() as f64);
+        x.set_fill_style("red");
+        x.fill_rect(0.0, 0.0, 4000.0, 4000.0);
+        x.set_frame(2);
+        e.frame(dweet::clock::t_of(1), &mut x);
+        assert_eq!(x.pixmap().unwrap().data(), fresh.pixmap().unwrap().data());
+    }
+}
