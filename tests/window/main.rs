@@ -879,17 +879,15 @@ fn fps_readings(live: &Live, secs: u64) -> Vec<f64> {
 
 /// The frame-rate floors of the photon window, in shown frames per second (the median of the
 /// title's readings, and `--report`'s whole run): the site's pace is 60. These tests run the
-/// test-profile binary (opt-level 2 with overflow checks), whose display pass is slower than
-/// the release build's. Measured on the project's 2-core machine under Xvfb, 2026-12-17: the
-/// release build held 59.9-60.1 fps at scales 1, 4, 8 (the default) and 15 (docs/performance.md);
-/// this binary showed 43-59 fps (median 47) with `--model fast --scale 4` and 26-50 fps with
-/// the default (scale 8). The floors fail a slideshow: the default window before the display's
-/// gathering pass and the live budget's accounting showed 4-7 fps at scale 8 when the issue was
-/// filed. The same binary fell to 13-29 fps (scale 4) minutes later with a third of the VM's
-/// CPU stolen by its host (`top`: 33% st), so the floors are set for a loaded CI machine: they
-/// fail a slideshow, not a busy host.
-const PHOTON_FPS_FLOOR_SCALE_4: f64 = 12.0;
-const PHOTON_FPS_FLOOR_DEFAULT: f64 = 10.0;
+/// test-profile binary (opt-level 2 with overflow checks). Measured under Xvfb on the project's
+/// 2-core machine (an AMD EPYC VM), 2026-12-24: this binary held a median of 60 fps with
+/// `--model fast --scale 4` and with the default (chains at scale 8), every reading 59-61;
+/// the release build 60.0-60.2 fps at scales 1, 4, 8 and 15 (docs/performance.md). On the
+/// 2026-12-17 machine this binary showed 43-59 fps at scale 4 and 26-50 with the default, and
+/// 13-29 with a third of the VM's CPU stolen by its host. The floors fail a window paced at
+/// half the site's rate (30 fps) and the slideshow the issue was filed on (4-7 fps at scale 8).
+const PHOTON_FPS_FLOOR_SCALE_4: f64 = 40.0;
+const PHOTON_FPS_FLOOR_DEFAULT: f64 = 40.0;
 
 /// Issue 11: the photon window keeps the site's pace (a floor a slow present or a live budget
 /// that overruns the frame fails), its title shows the photon rate and an error estimate that

@@ -5,10 +5,11 @@
 use super::*;
 
 /// The lowest call rate accepted, in calls per second: the site's pace is 60. The test-profile
-/// binary passed a floor of 50 here at 16:47 UTC on 2026-12-17, and measured 26.4 calls/s at
-/// 17:17 with a third of the VM's CPU stolen by its host (`top`: 33% st); a runner paced to a
-/// slideshow fails.
-const JS_PACE_FLOOR: f64 = 20.0;
+/// binary measured 60.3 calls/s here on 2026-12-24 (the project's 2-core AMD EPYC VM, under
+/// Xvfb, the window tests one at a time); on the 2026-12-17 machine it passed 50, and measured
+/// 26.4 with a third of the VM's CPU stolen by its host. A runner paced at half the site's
+/// rate (30 calls/s), or one that drops one frame in four, fails.
+const JS_PACE_FLOOR: f64 = 46.0;
 /// The highest: a runner that catches up after a slow frame, or runs unpaced, goes past it.
 const JS_PACE_CEILING: f64 = 62.0;
 
