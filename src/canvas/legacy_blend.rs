@@ -60,7 +60,14 @@ pub(crate) fn blend_span(row: &mut [u8], src: [u8; 4]) {
     match src[3] {
         0 => return,
         255 => {
-            for px in row.chunks_exact_mut(4) {
+            // Two pixels a store: an opaque span is a fill (a full-canvas shape is 8 MB).
+            let one = u32::from_le_bytes(src) as u64;
+            let two = (one | one << 32).to_le_bytes();
+            let mut chunks = row.chunks_exact_mut(8);
+            for ch in &mut chunks {
+                ch.copy_from_slice(&two);
+            }
+            for px in chunks.into_remainder().chunks_exact_mut(4) {
                 px.copy_from_slice(&src);
             }
             return;
@@ -86,7 +93,17 @@ pub(crate) fn blend_span(row: &mut [u8], src: [u8; 4]) {
 #[inline]
 pub(crate) fn run_of(cov: &[u8], v: u8) -> usize {
     let pat = u64::from_le_bytes([v; 8]);
+    let word = |w: &[u8]| u64::from_le_bytes(w.try_into().unwrap_or([0; 8])) ^ pat;
     let mut k = 0;
+    // 32 bytes at a time while they all match (a full-canvas shape's rows are 1920 bytes of
+    // 255), then word by word to the first that does not.
+    for w in cov.chunks_exact(32) {
+        if word(&w[..8]) | word(&w[8..16]) | word(&w[16..24]) | word(&w[24..]) != 0 {
+            break;
+        }
+        k += 32;
+    }
+    let cov = &cov[k..];
     let mut words = cov.chunks_exact(8);
     for w in &mut words {
         let diff = u64::from_le_bytes(w.try_into().unwrap_or([0; 8])) ^ pat;
@@ -327,6 +344,17 @@ mod tests {
                 }
             }
         }
+        // Long runs (read 32 bytes at a time) broken at every place, or not at all.
+        for len in [31, 32, 33, 64, 100, 1920] {
+            for at in (0..len).step_by(7).chain([len]) {
+                let mut cov = vec![255u8; len];
+                if at < len {
+                    cov[at] = 254;
+                }
+                assert_eq!(run_of(&cov, 255), at, "{len} {at}");
+                assert_eq!(run_of(&cov, 0), 0);
+            }
+        }
     }
 
     #[test]
@@ -336,9 +364,20 @@ mod tests {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             (seed >> 24) as u8
         };
-        for a in [1u8, 26, 127, 128, 200, 254] {
+        for (a, n) in [
+            (1u8, 37),
+            (26, 37),
+            (127, 37),
+            (128, 37),
+            (200, 37),
+            (254, 37),
+            (255, 37),
+            (255, 2),
+            (255, 8),
+            (255, 9),
+        ] {
             let src = [a / 3, a / 2, a, a];
-            let mut row: Vec<u8> = (0..4 * 37).map(|_| next()).collect();
+            let mut row: Vec<u8> = (0..4 * n).map(|_| next()).collect();
             let mut want = row.clone();
             blend_span(&mut row, src);
             for px in want.chunks_exact_mut(4) {
