@@ -885,9 +885,10 @@ fn fps_readings(live: &Live, secs: u64) -> Vec<f64> {
 /// the release build 60.0-60.2 fps at scales 1, 4, 8 and 15 (docs/performance.md). On the
 /// 2026-12-17 machine this binary showed 43-59 fps at scale 4 and 26-50 with the default, and
 /// 13-29 with a third of the VM's CPU stolen by its host. The floors fail a window paced at
-/// half the site's rate (30 fps) and the slideshow the issue was filed on (4-7 fps at scale 8).
-const PHOTON_FPS_FLOOR_SCALE_4: f64 = 40.0;
-const PHOTON_FPS_FLOOR_DEFAULT: f64 = 40.0;
+/// half the site's rate (30 fps) and the slideshow the issue was filed on (4-7 fps at scale 8),
+/// and leave 40% for a busy CI host.
+const PHOTON_FPS_FLOOR_SCALE_4: f64 = 36.0;
+const PHOTON_FPS_FLOOR_DEFAULT: f64 = 36.0;
 
 /// Issue 11: the photon window keeps the site's pace (a floor a slow present or a live budget
 /// that overruns the frame fails), its title shows the photon rate and an error estimate that

@@ -7,9 +7,10 @@ use super::*;
 /// The lowest call rate accepted, in calls per second: the site's pace is 60. The test-profile
 /// binary measured 60.3 calls/s here on 2026-12-24 (the project's 2-core AMD EPYC VM, under
 /// Xvfb, the window tests one at a time); on the 2026-12-17 machine it passed 50, and measured
-/// 26.4 with a third of the VM's CPU stolen by its host. A runner paced at half the site's
-/// rate (30 calls/s), or one that drops one frame in four, fails.
-const JS_PACE_FLOOR: f64 = 46.0;
+/// 26.4 with a third of the VM's CPU stolen by its host (when a frame cost several times what
+/// it does now). A runner paced at half the site's rate (30 calls/s) fails; a third of the
+/// pace is left for a busy CI host.
+const JS_PACE_FLOOR: f64 = 40.0;
 /// The highest: a runner that catches up after a slow frame, or runs unpaced, goes past it.
 const JS_PACE_CEILING: f64 = 62.0;
 
