@@ -169,7 +169,7 @@ pub const MAX_ESTIMATE_SLOTS: usize = 1 << 18;
 /// [`split_estimate`] over slots that stand for `weights[i]` pixels each: the same sums,
 /// each slot's terms counted once per pixel that shows it (the visible map's estimate, read
 /// in slot order without gathering a count per pixel). Past [`MAX_ESTIMATE_SLOTS`], an even
-/// sample of the slots ([`SlotSample`]).
+/// sample of the slots (every `stride`-th block of 16).
 pub fn split_estimate_weighted(
     first: &[u32],
     m: u64,

@@ -178,7 +178,7 @@ pub struct Batch {
 }
 
 /// Where a tracer puts its landings: a list of cells for [`CellMap::prepare`] to turn into a
-/// [`Batch`] later, or straight into a batch ([`super::visible::SlotSink`]), which spares the
+/// [`Batch`] later, or straight into a batch (`visible::SlotSink`), which spares the
 /// list and lets the look-ups run beside the tracing.
 pub trait Landings {
     /// One landing in `cell`.

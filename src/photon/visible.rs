@@ -123,7 +123,7 @@ impl VisibleMap {
     }
 
     /// The map of the cells a scaled scene's camera reads (the table of
-    /// [`super::camera::build_from_boxes`]), built without that table: each pixel's cell is
+    /// `camera::build_from_boxes`), built without that table: each pixel's cell is
     /// packed into 8 bytes as its ray finds it. `None` if a cell falls outside the packing's
     /// range (no shipped scene's does); [`VisibleMap::from_table`] then serves.
     pub fn from_boxes(scene: &super::scene::Scene) -> Option<VisibleMap> {

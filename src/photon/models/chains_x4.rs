@@ -14,7 +14,7 @@
 //!    ([`fast::first_landing`](super::fast::first_landing), the same rounding check, the same
 //!    cap), and lands, or passes through (a rounding case) and flies again.
 //! 2. *Landings.* Every landed lane writes its cell, turns its step (`a=b, b=z,
-//!    z=S(X*1e3+t)*1e4%1`, the sine in lanes: [`sin`]), and is absorbed (its second landing in a
+//!    z=S(X*1e3+t)*1e4%1`, the sine in lanes), and is absorbed (its second landing in a
 //!    row), capped, or takes its rattle step and either lands again or flies.
 //!
 //! A lane whose photon ended takes its chain's next photon, starting from the step the last
