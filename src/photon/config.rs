@@ -88,7 +88,8 @@ pub struct Config {
     pub auto_scale: bool,
     /// `exposure` and `gamma`. Default: 1 and 2.
     pub tone: Tone,
-    /// `threads` for the parallel models; 0 = all cores. Default: 0.
+    /// `threads` for the parallel models' tracing; 0 = all cores. Default: 0. (The pixel pass
+    /// runs on the global pool, beside the display pass.)
     pub threads: usize,
     /// `rattles` (setting only): consecutive landings before absorption. Default: 1.
     pub rattles: u32,

@@ -442,7 +442,11 @@ impl PhotonDweet {
         let shades: [tiny_skia::PremultipliedColorU8; 256] = std::array::from_fn(|a| {
             tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, a as u8).unwrap_or(clear)
         });
-        self.pool.install(|| match vm {
+        // On the global pool, where the display pass that follows runs too: on the dweet's own
+        // pool, its workers were still spinning when the display's started, and scale 15's
+        // pixels and display took 1.01-1.10x scale 1's (criterion, four runs) instead of
+        // 0.85-0.96x. Every pixel depends on its own slot alone, so the pool cannot change one.
+        match vm {
             Some(vm) => {
                 let (slots, counts) = (vm.pixel_slots(), vm.slot_counts());
                 let mut scratch = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
@@ -474,7 +478,7 @@ impl PhotonDweet {
                     }
                 });
             }
-        });
+        }
     }
 
     /// Messages for the host to show once (why the map is a hash map, say), taken.
