@@ -38,6 +38,7 @@ mod trig;
 
 pub use pow::pow;
 pub use profile::{MathProfile, UnknownProfile, UNARY};
+pub(crate) use trig::k as trig_constants;
 pub use trig::{cos, sin, tan};
 
 /// High word of a double.

@@ -5,16 +5,38 @@
 use super::large::rem_pio2_large;
 use super::{hi, lo, with_low};
 
+/// fdlibm's coefficients and splits of π/2, shared with the AVX2 lanes that compute the same
+/// functions operation for operation (`photon::models::chains_x4`).
+pub(crate) mod k {
+    // `__kernel_sin`'s ½ and polynomial.
+    pub const HALF: f64 = 5.00000000000000000000e-01;
+    pub const S1: f64 = -1.66666666666666324348e-01;
+    pub const S2: f64 = 8.33333333332248946124e-03;
+    pub const S3: f64 = -1.98412698298579493134e-04;
+    pub const S4: f64 = 2.75573137070700676789e-06;
+    pub const S5: f64 = -2.50507602534068634195e-08;
+    pub const S6: f64 = 1.58969099521155010221e-10;
+    // `__kernel_cos`'s polynomial.
+    pub const C1: f64 = 4.16666666666666019037e-02;
+    pub const C2: f64 = -1.38888888888741095749e-03;
+    pub const C3: f64 = 2.48015872894767294178e-05;
+    pub const C4: f64 = -2.75573143513906633035e-07;
+    pub const C5: f64 = 2.08757232129817482790e-09;
+    pub const C6: f64 = -1.13596475577881948265e-11;
+    // `__ieee754_rem_pio2`'s 2/π and the three two-part splits of π/2.
+    pub const INVPIO2: f64 = 6.36619772367581382433e-01;
+    pub const PIO2_1: f64 = 1.57079632673412561417e+00;
+    pub const PIO2_1T: f64 = 6.07710050650619224932e-11;
+    pub const PIO2_2: f64 = 6.07710050630396597660e-11;
+    pub const PIO2_2T: f64 = 2.02226624879595063154e-21;
+    pub const PIO2_3: f64 = 2.02226624871116645580e-21;
+    pub const PIO2_3T: f64 = 8.47842766036889956997e-32;
+}
+use k::*;
+
 /// fdlibm's `__kernel_sin(x, y, iy)` on [-π/4, π/4].
 #[inline]
 fn kernel_sin(x: f64, y: f64, iy: i32) -> f64 {
-    const HALF: f64 = 5.00000000000000000000e-01;
-    const S1: f64 = -1.66666666666666324348e-01;
-    const S2: f64 = 8.33333333332248946124e-03;
-    const S3: f64 = -1.98412698298579493134e-04;
-    const S4: f64 = 2.75573137070700676789e-06;
-    const S5: f64 = -2.50507602534068634195e-08;
-    const S6: f64 = 1.58969099521155010221e-10;
     let ix = hi(x) & 0x7FFF_FFFF;
     if ix < 0x3E40_0000 && x as i32 == 0 {
         return x;
@@ -32,12 +54,6 @@ fn kernel_sin(x: f64, y: f64, iy: i32) -> f64 {
 /// fdlibm's `__kernel_cos(x, y)` on [-π/4, π/4], with its `qx` correction for |x| > 0.3.
 #[inline]
 fn kernel_cos(x: f64, y: f64) -> f64 {
-    const C1: f64 = 4.16666666666666019037e-02;
-    const C2: f64 = -1.38888888888741095749e-03;
-    const C3: f64 = 2.48015872894767294178e-05;
-    const C4: f64 = -2.75573143513906633035e-07;
-    const C5: f64 = 2.08757232129817482790e-09;
-    const C6: f64 = -1.13596475577881948265e-11;
     let ix = hi(x) & 0x7FFF_FFFF;
     if ix < 0x3E40_0000 && x as i32 == 0 {
         return 1.0;
@@ -69,13 +85,6 @@ const NPIO2_HW: [i32; 32] = [
 /// fdlibm's `__ieee754_rem_pio2` for finite `x`: `x - n·π/2` as `(n, y0, y1)`.
 #[inline]
 fn rem_pio2(x: f64) -> (i32, f64, f64) {
-    const INVPIO2: f64 = 6.36619772367581382433e-01;
-    const PIO2_1: f64 = 1.57079632673412561417e+00;
-    const PIO2_1T: f64 = 6.07710050650619224932e-11;
-    const PIO2_2: f64 = 6.07710050630396597660e-11;
-    const PIO2_2T: f64 = 2.02226624879595063154e-21;
-    const PIO2_3: f64 = 2.02226624871116645580e-21;
-    const PIO2_3T: f64 = 8.47842766036889956997e-32;
     let hx = hi(x);
     let ix = hx & 0x7FFF_FFFF;
     if ix <= 0x3FE9_21FB {

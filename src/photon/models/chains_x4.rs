@@ -31,9 +31,10 @@
 
 use super::chains::{Job, INTERLEAVE};
 use super::fast_x4::{
-    abs, advance, any, first_landing, pick, pick3, solid, splat, store, three, Boxes, F4,
+    abs, advance, any, flight, pick, pick3, solid, splat, store, three, Boxes, Flight, F4,
 };
 use super::replay::FIRST_STEP;
+use crate::jsmath::trig_constants::*;
 use crate::photon::map::Landings;
 use crate::photon::march::{cell_of, Limits};
 use crate::photon::scene::Scene;
@@ -89,11 +90,6 @@ fn lt(a: __m256i, b: i64) -> __m256d {
 #[inline]
 #[target_feature(enable = "avx2")]
 pub(super) fn sin(x: __m256d) -> __m256d {
-    const INVPIO2: f64 = 6.36619772367581382433e-01;
-    const PIO2_1: f64 = 1.57079632673412561417e+00;
-    const PIO2_1T: f64 = 6.07710050650619224932e-11;
-    const PIO2_2: f64 = 6.07710050630396597660e-11;
-    const PIO2_2T: f64 = 2.02226624879595063154e-21;
     let sign = splat(-0.0);
     let hx = high(x);
     let ix = _mm256_and_si256(hx, _mm256_set1_epi64x(0x7FFF_FFFF));
@@ -171,18 +167,6 @@ pub(super) fn sin(x: __m256d) -> __m256d {
 #[inline]
 #[target_feature(enable = "avx2")]
 fn kernels(x: __m256d, y: __m256d) -> (__m256d, __m256d) {
-    const S1: f64 = -1.66666666666666324348e-01;
-    const S2: f64 = 8.33333333332248946124e-03;
-    const S3: f64 = -1.98412698298579493134e-04;
-    const S4: f64 = 2.75573137070700676789e-06;
-    const S5: f64 = -2.50507602534068634195e-08;
-    const S6: f64 = 1.58969099521155010221e-10;
-    const C1: f64 = 4.16666666666666019037e-02;
-    const C2: f64 = -1.38888888888741095749e-03;
-    const C3: f64 = 2.48015872894767294178e-05;
-    const C4: f64 = -2.75573143513906633035e-07;
-    const C5: f64 = 2.08757232129817482790e-09;
-    const C6: f64 = -1.13596475577881948265e-11;
     let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
     let ix = _mm256_and_si256(high(x), _mm256_set1_epi64x(0x7FFF_FFFF));
     let z = mul(x, x);
@@ -291,27 +275,18 @@ fn run<L: Landings>(scene: &Scene, jobs: &mut [Job<L>], limits: Limits) {
 
     while any(live) {
         // 1. Flights.
-        let inv = three!(|a| _mm256_div_pd(one, s[a]));
-        let k = pick(in_air, first_landing(&p, &inv, &bx), one);
+        let Flight {
+            capped: capped_f,
+            through,
+            land: landing,
+            k: kf,
+            q: qf,
+        } = flight(&p, &s, steps, in_air, flying, max_steps, &bx);
         in_air = _mm256_or_pd(in_air, flying);
-        let fits = _mm256_cmp_pd(k, _mm256_sub_pd(max_steps, steps), _CMP_LE_OQ);
-        let capped_f = _mm256_andnot_pd(fits, flying);
-        let go = _mm256_and_pd(flying, fits);
-        let qk = advance(&p, &s, k);
-        let lands = solid(&qk, &bx);
-        let through = _mm256_andnot_pd(lands, go);
-        let landing = _mm256_and_pd(go, lands);
-        let k1 = _mm256_sub_pd(k, one);
-        let before = advance(&p, &s, k1);
-        let back = _mm256_and_pd(
-            _mm256_and_pd(landing, _mm256_cmp_pd(k, one, _CMP_GT_OQ)),
-            solid(&before, &bx),
-        );
-        let kf = pick(back, k1, k);
         steps = _mm256_add_pd(steps, _mm256_and_pd(_mm256_or_pd(through, landing), kf));
         steps = pick(capped_f, max_steps, steps);
-        p = pick3(through, &qk, &p);
-        q = pick3(landing, &pick3(back, &before, &qk), &q);
+        p = pick3(through, &qf, &p);
+        q = pick3(landing, &qf, &q);
         r = pick(landing, one, r);
         flying = _mm256_andnot_pd(_mm256_or_pd(landing, capped_f), flying);
         landed = _mm256_or_pd(landed, landing);

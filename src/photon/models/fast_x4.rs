@@ -378,6 +378,58 @@ pub(super) fn first_landing(p: &[__m256d; 3], inv: &[__m256d; 3], bx: &Boxes) ->
     pick(first, enter, leave)
 }
 
+/// One flight per lane of `air`, as [`fast::fly`](super::fast::fly) takes it: the whole steps
+/// `k` to the first landing in closed form for a lane `in_air` (else one step), the cap, and
+/// the rounding check that steps back when `p + (k−1)·s` is already solid. Shared by the fast
+/// and chains lanes.
+#[derive(Clone, Copy)]
+pub(super) struct Flight {
+    /// Lanes whose flight would pass the step cap (they do not move).
+    pub capped: __m256d,
+    /// Lanes whose flight ends in the air (a rounding case): they fly on from `q`.
+    pub through: __m256d,
+    /// Lanes that land, at `q`.
+    pub land: __m256d,
+    /// The steps taken, for the lanes that move.
+    pub k: __m256d,
+    /// Where they are after them.
+    pub q: [__m256d; 3],
+}
+
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(super) fn flight(
+    p: &[__m256d; 3],
+    s: &[__m256d; 3],
+    steps: __m256d,
+    in_air: __m256d,
+    air: __m256d,
+    max_steps: __m256d,
+    bx: &Boxes,
+) -> Flight {
+    let one = splat(1.0);
+    let inv = three!(|a| _mm256_div_pd(one, s[a]));
+    let k = pick(in_air, first_landing(p, &inv, bx), one);
+    let fits = _mm256_cmp_pd(k, _mm256_sub_pd(max_steps, steps), _CMP_LE_OQ);
+    let go = _mm256_and_pd(air, fits);
+    let q = advance(p, s, k);
+    let lands = solid(&q, bx);
+    let land = _mm256_and_pd(go, lands);
+    let k1 = _mm256_sub_pd(k, one);
+    let before = advance(p, s, k1);
+    let back = _mm256_and_pd(
+        _mm256_and_pd(land, _mm256_cmp_pd(k, one, _CMP_GT_OQ)),
+        solid(&before, bx),
+    );
+    Flight {
+        capped: _mm256_andnot_pd(fits, air),
+        through: _mm256_andnot_pd(lands, go),
+        land,
+        k: pick(back, k1, k),
+        q: pick3(back, &before, &q),
+    }
+}
+
 /// `p + k·s` per lane and axis.
 #[inline]
 #[target_feature(enable = "avx2")]
@@ -466,24 +518,14 @@ fn run(scene: &Scene, seed: u64, from: u64, to: u64, limits: Limits, out: &mut O
         let air = _mm256_or_pd(_mm256_or_pd(fresh, escaped), flying);
 
         // 2. Flights for every lane in the air.
-        let inv = three!(|a| _mm256_div_pd(one, s[a]));
-        let k = pick(in_air, first_landing(&p, &inv, &bx), one);
+        let Flight {
+            capped,
+            through,
+            land,
+            k: kf,
+            q: qf,
+        } = flight(&p, &s, steps, in_air, air, max_steps, &bx);
         in_air = _mm256_or_pd(in_air, air);
-        let fits = _mm256_cmp_pd(k, _mm256_sub_pd(max_steps, steps), _CMP_LE_OQ);
-        let capped = _mm256_andnot_pd(fits, air);
-        let go = _mm256_and_pd(air, fits);
-        let q = advance(&p, &s, k);
-        let lands = solid(&q, &bx);
-        let through = _mm256_andnot_pd(lands, go);
-        let land = _mm256_and_pd(go, lands);
-        let k1 = _mm256_sub_pd(k, one);
-        let before = advance(&p, &s, k1);
-        let back = _mm256_and_pd(
-            _mm256_and_pd(land, _mm256_cmp_pd(k, one, _CMP_GT_OQ)),
-            solid(&before, &bx),
-        );
-        let kf = pick(back, k1, k);
-        let qf = pick3(back, &before, &q);
         let moved = _mm256_or_pd(through, land);
         steps = _mm256_add_pd(steps, _mm256_and_pd(moved, kf));
         p = pick3(moved, &qf, &p);
